@@ -116,6 +116,24 @@ void RleDecoder::decode(std::uint32_t* out, std::size_t n) {
   }
 }
 
+std::size_t RleDecoder::next_values(std::uint32_t* out, std::size_t max, bool* repeated,
+                                    std::uint32_t* value) {
+  if (max == 0) return 0;
+  if (remaining_ == 0) {
+    if (pos_ >= data_.size()) throw DecodeError("encoded levels or indices end early", pos_);
+    next_run();
+  }
+  const std::size_t k = static_cast<std::size_t>(std::min<std::uint64_t>(remaining_, max));
+  *repeated = rle_;
+  if (rle_) {
+    *value = value_;
+    remaining_ -= k;
+    return k;
+  }
+  decode(out, k);
+  return k;
+}
+
 void rle_encode(std::span<const std::uint32_t> v, int bit_width, std::string& out) {
   const auto uleb = [&](std::uint64_t x) {
     while (x >= 0x80) {

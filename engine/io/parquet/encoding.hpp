@@ -37,6 +37,13 @@ class RleDecoder {
   RleDecoder(std::span<const std::uint8_t> data, int bit_width);
   // Decodes exactly `n` values; throws DecodeError when the data end first.
   void decode(std::uint32_t* out, std::size_t n);
+  // The next at most `max` values, a run at a time: a repeated run is returned as
+  // its count with `*repeated` set and its value in `*value`, without writing `out`
+  // (definition levels of a chunk without NULLs are one such run: nothing is
+  // materialised); a bit-packed run writes its values to `out`. Returns 0 only when
+  // `max` is 0; throws DecodeError when the data end first.
+  std::size_t next_values(std::uint32_t* out, std::size_t max, bool* repeated,
+                          std::uint32_t* value);
   [[nodiscard]] std::size_t position() const { return pos_; }
 
  private:

@@ -568,14 +568,37 @@ void ChunkDecoder::data_page(std::span<const std::uint8_t> values,
       lv = lv.subspan(4, len);
       values = values.subspan(4 + len);
     }
-    ws_.levels.resize(n);
-    RleDecoder(lv, bit_width_of(static_cast<std::uint64_t>(leaf_.max_definition_level)))
-        .decode(ws_.levels.data(), n);
-    present = 0;
+    // Run by run: a run of defined values costs nothing, and the validity bytes
+    // exist only once a NULL has been seen (most columns have none).
+    constexpr std::size_t kLevelBlock = 4096;
+    ws_.levels.resize(kLevelBlock);
+    RleDecoder levels_in(lv, bit_width_of(static_cast<std::uint64_t>(leaf_.max_definition_level)));
     const auto maxdef = static_cast<std::uint32_t>(leaf_.max_definition_level);
-    for (std::size_t i = 0; i < n; ++i) {
-      column_.validity[row_ + i] = ws_.levels[i] == maxdef ? 1 : 0;
-      present += ws_.levels[i] == maxdef;
+    const auto validity = [&]() -> std::uint8_t* {
+      if (column_.validity.empty()) column_.validity.assign(rows_, 1);
+      return column_.validity.data() + row_;
+    };
+    present = 0;
+    for (std::size_t i = 0; i < n;) {
+      bool repeated = false;
+      std::uint32_t level = 0;
+      const std::size_t k =
+          levels_in.next_values(ws_.levels.data(), std::min(n - i, kLevelBlock), &repeated, &level);
+      if (repeated) {
+        if (level == maxdef)
+          present += k;
+        else
+          std::memset(validity() + i, 0, k);
+      } else {
+        std::size_t defined = 0;
+        for (std::size_t j = 0; j < k; ++j) defined += ws_.levels[j] == maxdef ? 1 : 0;
+        present += defined;
+        if (defined != k) {
+          std::uint8_t* v = validity() + i;
+          for (std::size_t j = 0; j < k; ++j) v[j] = ws_.levels[j] == maxdef ? 1 : 0;
+        }
+      }
+      i += k;
     }
   }
   std::visit(
@@ -685,7 +708,6 @@ Column ChunkDecoder::decode(Column reuse) {
         }
       },
       column_.values);
-  if (leaf_.max_definition_level > 0) column_.validity.assign(rows_, 1);
 
   std::size_t pos = 0;
   std::uint64_t string_bytes = 0;
@@ -912,11 +934,13 @@ void ParquetReader::read_row_group(std::size_t g, std::span<const std::size_t> c
 void ParquetReader::read_row_groups(std::size_t first, std::size_t count,
                                     std::span<const std::size_t> columns,
                                     std::vector<Table>& out) const {
-  const std::vector<std::vector<std::size_t>> each(count, std::vector<std::size_t>(columns.begin(), columns.end()));
+  const std::vector<std::vector<std::size_t>> each(
+      count, std::vector<std::size_t>(columns.begin(), columns.end()));
   read_row_groups(first, each, out);
 }
 
-void ParquetReader::read_row_groups(std::size_t first, std::span<const std::vector<std::size_t>> per_group,
+void ParquetReader::read_row_groups(std::size_t first,
+                                    std::span<const std::vector<std::size_t>> per_group,
                                     std::vector<Table>& out) const {
   const std::size_t count = per_group.size();
   if (first > impl_->groups.size() || count > impl_->groups.size() - first) {
@@ -960,8 +984,7 @@ void ParquetReader::read_row_groups(std::size_t first, std::span<const std::vect
         ChunkDecoder dec(*part.source, *rg.columns[leaf.chunk_index].meta_data, leaf, rg.num_rows,
                          impl_->options, impl_->workspaces[t]);
         Column& col = out[k].columns[c];
-        col = dec.decode(std::move(col));
-        if (col.null_count() == 0) col.validity.clear();
+        col = dec.decode(std::move(col));  // validity empty unless it holds a NULL
       } catch (...) {
         errors[i] = std::current_exception();
       }

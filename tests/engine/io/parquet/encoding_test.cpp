@@ -50,6 +50,61 @@ TEST(Rle, EncoderRoundTripsMixedRuns) {
   EXPECT_EQ(bit_width_of(256), 9);
 }
 
+TEST(Rle, NextValuesReportsRepeatedRunsWithoutWritingThem) {
+  // A run of 100 fives, then the spec's bit-packed 0..7 (width 3), then 3 sevens.
+  const std::string enc(
+      "\xc8\x01\x05"
+      "\x03\x88\xc6\xfa"
+      "\x06\x07",
+      9);
+  RleDecoder d(u8(enc), 3);
+  std::vector<std::uint32_t> out(64, 99);
+  bool repeated = false;
+  std::uint32_t value = 0;
+  // Bounded by max: the 100-run comes back as 60 + 40, and `out` is untouched.
+  EXPECT_EQ(d.next_values(out.data(), 60, &repeated, &value), 60u);
+  EXPECT_TRUE(repeated);
+  EXPECT_EQ(value, 5u);
+  EXPECT_EQ(d.next_values(out.data(), 64, &repeated, &value), 40u);
+  EXPECT_TRUE(repeated);
+  EXPECT_EQ(out, std::vector<std::uint32_t>(64, 99));
+  EXPECT_EQ(d.next_values(out.data(), 64, &repeated, &value), 8u);
+  EXPECT_FALSE(repeated);
+  EXPECT_EQ(std::vector<std::uint32_t>(out.begin(), out.begin() + 8),
+            (std::vector<std::uint32_t>{0, 1, 2, 3, 4, 5, 6, 7}));
+  EXPECT_EQ(d.next_values(out.data(), 0, &repeated, &value), 0u);
+  EXPECT_EQ(d.next_values(out.data(), 64, &repeated, &value), 3u);
+  EXPECT_TRUE(repeated);
+  EXPECT_EQ(value, 7u);
+  EXPECT_THROW(d.next_values(out.data(), 1, &repeated, &value), DecodeError);
+}
+
+TEST(Rle, NextValuesAgreesWithDecodeOnRandomRuns) {
+  std::mt19937 rng(11);
+  for (const int width : {1, 3, 9}) {
+    std::vector<std::uint32_t> v;
+    for (int block = 0; block < 200; ++block) {
+      const auto x = static_cast<std::uint32_t>(rng() & ((1u << width) - 1));
+      const int len = static_cast<int>(rng() % 40);
+      for (int i = 0; i < len; ++i)
+        v.push_back(rng() % 4 ? x : static_cast<std::uint32_t>(rng() & 1));
+    }
+    std::string enc;
+    rle_encode(v, width, enc);
+    RleDecoder d(u8(enc), width);
+    std::vector<std::uint32_t> back, buf(7);
+    while (back.size() < v.size()) {
+      bool repeated = false;
+      std::uint32_t value = 0;
+      const std::size_t k = d.next_values(
+          buf.data(), std::min<std::size_t>(7, v.size() - back.size()), &repeated, &value);
+      ASSERT_GT(k, 0u);
+      for (std::size_t i = 0; i < k; ++i) back.push_back(repeated ? value : buf[i]);
+    }
+    EXPECT_EQ(back, v) << "width " << width;
+  }
+}
+
 TEST(DeltaBinaryPacked, KnownAnswerFromTheSpec) {
   // Encodings.md example 1: 1 2 3 4 5 — header (block 128, 4 miniblocks, 5 values,
   // first 1), min delta 1, widths 0 0 0 0, no miniblock bytes.

@@ -139,6 +139,35 @@ TEST(ParquetWriter, RoundTripManySeedsAndShapes) {
   }
 }
 
+TEST(ParquetWriter, RoundTripLongRunsOfNullAndDefinedValues) {
+  // Definition levels in runs longer than the reader's level block (4096): a long
+  // defined run, a long NULL run, an alternating stretch (bit-packed), all defined,
+  // and a column with no NULL at all (which must read back without validity bytes).
+  const std::size_t rows = 20000;
+  Table t;
+  t.num_rows = rows;
+  Column mixed{make_descriptor("mixed", ValueType::float64, true), std::vector<double>(rows), {}};
+  Column none{make_descriptor("none", ValueType::float64, true), std::vector<double>(rows), {}};
+  mixed.validity.assign(rows, 1);
+  for (std::size_t i = 0; i < rows; ++i) {
+    const bool null = (i >= 5000 && i < 13000) || (i >= 13000 && i < 15000 && i % 2 == 0);
+    mixed.validity[i] = null ? 0 : 1;
+    mixed.as<double>()[i] =
+        null ? std::numeric_limits<double>::quiet_NaN() : 0.5 * static_cast<double>(i);
+    none.as<double>()[i] = -static_cast<double>(i);
+  }
+  t.columns.push_back(std::move(mixed));
+  t.columns.push_back(std::move(none));
+  WriterOptions o;
+  o.row_group_rows = rows;
+  round_trip(t, o);
+  test::TempDir dir;
+  write_parquet(dir.file("t.parquet"), t, o);
+  const Table back = ParquetReader::open(dir.file("t.parquet")).read_row_group(0);
+  EXPECT_EQ(back.columns[0].null_count(), 8000u + 1000u);
+  EXPECT_TRUE(back.columns[1].validity.empty());
+}
+
 TEST(ParquetWriter, ZeroRowsAndOneRow) {
   WriterOptions o;
   round_trip(random_table(0, 1, true), o);
@@ -154,7 +183,8 @@ TEST(ParquetWriter, StatisticsAndMetadata) {
                        std::vector<double>{0.0, nan, 2.5, nan, 0.0, -7.25, 3.0, nan},
                        {1, 1, 1, 0, 1, 1, 1, 0}});
   t.columns.push_back({make_descriptor("f", ValueType::float32, false),
-                       std::vector<float>{1, 2, 3, 4, -0.0f, 8, NAN, 2}, {}});
+                       std::vector<float>{1, 2, 3, 4, -0.0f, 8, NAN, 2},
+                       {}});
   test::TempDir dir;
   const std::string path = dir.file("s.parquet");
   WriterOptions o;
@@ -318,7 +348,7 @@ TEST(ParquetWriter, AppendAndWriteMixInOrder) {
     EncodedBatch b;
     w.write(slice_rows(t, 0, 100));
     e.encode(slice_rows(t, 100, 400), b);
-    w.append(b);  // ends the group of the 100 written rows
+    w.append(b);                       // ends the group of the 100 written rows
     w.write(slice_rows(t, 400, 900));  // ends the appended group
     EXPECT_EQ(w.rows_written(), 900u);
     w.close();
