@@ -13,7 +13,7 @@ target_link_libraries(physics_bench PRIVATE
 
 add_executable(analyze_batch analyze_batch.cpp)
 target_link_libraries(analyze_batch PRIVATE
-  mountscreen_analysis mountscreen_bench_common fmt::fmt mountscreen_options)
+  mountscreen_analysis mountscreen_bench_common mountscreen_fmt mountscreen_options)
 target_compile_definitions(physics_bench PRIVATE MOUNTSCREEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # Screening (docs/benchmarks.md): the compiled rule program alone on in-memory

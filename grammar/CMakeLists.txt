@@ -4,4 +4,4 @@ add_library(mountscreen_grammar parser.cpp print.cpp)
 target_include_directories(mountscreen_grammar PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mountscreen_grammar
   PUBLIC mountscreen_diag
-  PRIVATE taocpp::pegtl fmt::fmt mountscreen_options)
+  PRIVATE taocpp::pegtl mountscreen_fmt mountscreen_options)

@@ -2,4 +2,4 @@ add_library(mountscreen_expr binder.cpp program.cpp ranges.cpp reference.cpp)
 target_include_directories(mountscreen_expr PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mountscreen_expr
   PUBLIC mountscreen_diag
-  PRIVATE fmt::fmt mountscreen_options)
+  PRIVATE mountscreen_fmt mountscreen_options)

@@ -20,13 +20,20 @@ add_library(mountscreen_io
   parquet/writer.cpp
   csv/csv_reader.cpp)
 target_include_directories(mountscreen_io PUBLIC ${PROJECT_SOURCE_DIR})
-if(TARGET zstd::libzstd_shared)
-  set(MOUNTSCREEN_ZSTD zstd::libzstd_shared)
+if(MOUNTSCREEN_STATIC_PROGRAM)
+  # The static archives of the same Debian packages (libzstd-dev, libsnappy-dev,
+  # zlib1g-dev, liblz4-dev, libbrotli-dev ship them beside the shared objects).
+  set(MOUNTSCREEN_CODECS zstd::libzstd_static)
+  foreach(lib snappy z lz4 brotlidec brotlicommon)
+    find_library(MOUNTSCREEN_${lib}_ARCHIVE NAMES lib${lib}.a REQUIRED)
+    list(APPEND MOUNTSCREEN_CODECS ${MOUNTSCREEN_${lib}_ARCHIVE})
+  endforeach()
+elseif(TARGET zstd::libzstd_shared)
+  set(MOUNTSCREEN_CODECS zstd::libzstd_shared Snappy::snappy ZLIB::ZLIB PkgConfig::MOUNTSCREEN_COMPRESS)
 else()
-  set(MOUNTSCREEN_ZSTD zstd::libzstd_static)
+  set(MOUNTSCREEN_CODECS zstd::libzstd_static Snappy::snappy ZLIB::ZLIB PkgConfig::MOUNTSCREEN_COMPRESS)
 endif()
 target_link_libraries(mountscreen_io
   PUBLIC mountscreen_diag
-  PRIVATE fmt::fmt ${MOUNTSCREEN_ZSTD} Snappy::snappy ZLIB::ZLIB PkgConfig::MOUNTSCREEN_COMPRESS
-          Threads::Threads mountscreen_options)
+  PRIVATE mountscreen_fmt ${MOUNTSCREEN_CODECS} Threads::Threads mountscreen_options)
 target_compile_definitions(mountscreen_io PRIVATE MOUNTSCREEN_IO_VERSION="${PROJECT_VERSION}")

@@ -30,4 +30,4 @@ add_library(mountscreen_report report.cpp report_page.cpp ${REPORT_ASSETS_CPP})
 target_include_directories(mountscreen_report PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mountscreen_report
   PUBLIC mountscreen_screen
-  PRIVATE nlohmann_json::nlohmann_json fmt::fmt mountscreen_options)
+  PRIVATE nlohmann_json::nlohmann_json mountscreen_fmt mountscreen_options)

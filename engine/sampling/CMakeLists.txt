@@ -3,4 +3,4 @@ add_library(mountscreen_sampling counter_rng.cpp design.cpp)
 target_include_directories(mountscreen_sampling PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mountscreen_sampling
   PUBLIC mountscreen_model
-  PRIVATE Boost::headers fmt::fmt mountscreen_options)
+  PRIVATE Boost::headers mountscreen_fmt mountscreen_options)

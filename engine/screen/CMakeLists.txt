@@ -2,4 +2,4 @@ add_library(mountscreen_screen dataset.cpp evaluation.cpp metrics.cpp screening.
 target_include_directories(mountscreen_screen PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mountscreen_screen
   PUBLIC mountscreen_expr mountscreen_io
-  PRIVATE mountscreen_grammar nlohmann_json::nlohmann_json fmt::fmt mountscreen_options)
+  PRIVATE mountscreen_grammar nlohmann_json::nlohmann_json mountscreen_fmt mountscreen_options)
