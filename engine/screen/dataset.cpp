@@ -204,6 +204,24 @@ std::vector<std::optional<expr::ValueRange>> Dataset::column_ranges(std::size_t 
   return out;
 }
 
+std::optional<std::pair<double, double>> Dataset::value_bounds(const std::string& name) const {
+  if (!impl_->parquet) return std::nullopt;
+  const io::parquet::ParquetReader& r = *impl_->parquet;
+  const auto col = r.column_index(name);
+  if (!col || r.num_row_groups() == 0) return std::nullopt;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t b = 0; b < r.num_row_groups(); ++b) {
+    const io::parquet::ChunkStatistics& st = r.chunk(b, *col).statistics;
+    const double* mn = std::get_if<double>(&st.min);
+    const double* mx = std::get_if<double>(&st.max);
+    if (mn == nullptr || mx == nullptr || std::isnan(*mn) || std::isnan(*mx)) return std::nullopt;
+    lo = std::min(lo, *mn);
+    hi = std::max(hi, *mx);
+  }
+  if (!(lo <= hi)) return std::nullopt;
+  return std::pair{lo, hi};
+}
+
 DoubleBatch Dataset::read(std::size_t b, const std::vector<std::string>& names) const {
   // The owning form of read_views, for callers that keep the batch.
   std::vector<BatchView> views;

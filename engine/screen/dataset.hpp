@@ -68,6 +68,10 @@ class Dataset {
   // that a chunk with min/max has no NaN: `mountscreen.float_statistics` = `nan-free`).
   [[nodiscard]] std::vector<std::optional<expr::ValueRange>> column_ranges(
       std::size_t b, const std::vector<std::string>& names) const;
+  // The smallest and largest value the statistics of every batch state for a numeric
+  // column, whatever wrote them (NaN bounds ignored), or nothing when a batch has
+  // none. A hint for sizing (the metric's bins), never for deciding anything.
+  [[nodiscard]] std::optional<std::pair<double, double>> value_bounds(const std::string& name) const;
 
  private:
   struct Impl;

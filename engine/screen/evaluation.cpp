@@ -30,7 +30,25 @@ struct Worker {
   expr::BatchOutput result;
   std::vector<std::vector<std::int64_t>> fails, alone;  // per rule set, per requirement
   std::vector<std::uint16_t> n_failed;                  // per row of a batch
+  std::vector<MetricBinCounter> bins;                   // per rule set, when asked
 };
+
+// The metric's bin scale: from the file's statistics when it has them, else from the
+// first batches read (values beyond that range share the edge bins: still exact).
+BinScale metric_scale(const Dataset& data, const std::string& name, const std::vector<BatchView>& views,
+                      std::size_t count, std::size_t column) {
+  if (const auto b = data.value_bounds(name)) return BinScale::covering(b->first, b->second);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double* v = views[k].values[column];
+    if (v == nullptr) continue;
+    for (std::size_t i = 0; i < views[k].rows; ++i) {
+      lo = std::min(lo, v[i]);  // NaN never wins either comparison
+      hi = std::max(hi, v[i]);
+    }
+  }
+  return lo <= hi ? BinScale::covering(lo, hi) : BinScale{};
+}
 
 // Turns one program batch into the per-row outputs at `rows[offset..)` and the counts.
 void record(const expr::BatchOutput& res, std::size_t n, const double* metric, std::size_t offset,
@@ -189,6 +207,12 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
       for (std::size_t c = 0; c < names.size(); ++c) skip[k][c] = needed[c] == 0;
     }
     data.read_views(first, count, names, views, &skip);
+    if (options.metric_bins && first == 0) {
+      for (std::size_t r = 0; r < rule_sets.size(); ++r) {
+        const BinScale scale = metric_scale(data, names[metric_col[r]], views, count, metric_col[r]);
+        for (Worker& w : workers) w.bins.emplace_back(scale);
+      }
+    }
     scan.batches += static_cast<std::int64_t>(count);
     for (std::size_t k = 0; k < count; ++k) {
       for (std::size_t c = 0; c < names.size(); ++c) (skip[k][c] ? scan.chunks_skipped : scan.chunks_read)++;
@@ -227,6 +251,9 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
               record(w.result, rows, view.values[metric_col[r]] + start, base + start, view, start, id_column,
                      static_cast<std::int64_t>(base), options.per_row_detail, out[r], w.fails[r], w.alone[r],
                      w.n_failed);
+              if (options.metric_bins) {
+                w.bins[r].add(out[r].metric.data() + base + start, out[r].flags.data() + base + start, rows);
+              }
             }
           }
         }
@@ -242,6 +269,12 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
     for (const std::exception_ptr& e : errors) {
       if (e) std::rethrow_exception(e);
     }
+    for (Worker& w : workers) {
+      for (std::size_t r = 0; r < w.bins.size(); ++r) w.bins[r].flush_into(out[r].bins);
+    }
+  }
+  if (options.metric_bins && n_batches == 0) {
+    for (std::size_t r = 0; r < rule_sets.size(); ++r) MetricBinCounter(BinScale{}).flush_into(out[r].bins);
   }
   for (const Worker& w : workers) {
     for (std::size_t r = 0; r < rule_sets.size(); ++r) {

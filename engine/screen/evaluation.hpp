@@ -15,6 +15,7 @@
 
 #include "engine/expr/bound.hpp"
 #include "engine/screen/dataset.hpp"
+#include "engine/screen/metric_bins.hpp"
 
 namespace mountscreen::screen {
 
@@ -55,6 +56,7 @@ struct RuleSetRows {
   std::vector<std::int64_t> alone;  // per requirement: valid rows it alone excludes
   std::vector<std::int32_t> first_failing;  // per row (when asked): requirement index or -1
   std::vector<std::int64_t> ids;    // per row (when asked): the `id` column, else the row index
+  MetricBins bins;                  // when asked (EvaluateOptions::metric_bins)
 };
 
 // What a scan read and what the row-group statistics spared it.
@@ -72,6 +74,9 @@ struct EvaluateOptions {
   // the same either way; see Dataset::column_ranges and expr::truth_of).
   bool use_statistics = true;
   ScanStats* stats = nullptr;   // filled when given
+  // Count the valid rows per metric bin while evaluating (RuleSetRows::bins), for
+  // BinnedMetric's thresholds without further passes over every row.
+  bool metric_bins = false;
 };
 
 std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_sets, const Dataset& data,

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <stdexcept>
+#include <thread>
 
 namespace mountscreen::screen {
 
@@ -28,9 +30,45 @@ Counts count(const RuleSetRows& rows) {
   return c;
 }
 
-AtThreshold at_threshold(const RuleSetRows& rows, double t) {
+namespace {
+
+// bt: acceptable rows (valid, metric <= t); included_ok: those of them included.
+AtThreshold at_from_counts(double t, std::int64_t bt, std::int64_t included, std::int64_t included_ok) {
   AtThreshold a;
   a.threshold = t;
+  a.bt = bt;
+  a.at_i = included - included_ok;
+  a.bt_e = bt - included_ok;
+  a.rpi = a.bt > 0 ? static_cast<double>(a.at_i + a.bt_e) / static_cast<double>(a.bt) : kNaN;
+  a.precision = included > 0 ? static_cast<double>(included_ok) / static_cast<double>(included) : kNaN;
+  a.recall = a.bt > 0 ? static_cast<double>(included_ok) / static_cast<double>(a.bt) : kNaN;
+  return a;
+}
+
+// Why the switch-over is undefined for these counts, or nullptr.
+const char* switchover_undefined(const Counts& c) {
+  if (c.included == 0) return "the rule set includes no valid setup";
+  if (c.excluded == 0) return "the rule set excludes no valid setup";
+  return nullptr;
+}
+
+// The percentile's ranks over m values, and the interpolation between them.
+struct PercentileRanks {
+  std::size_t lo;
+  double h;
+};
+PercentileRanks percentile_ranks(std::int64_t m, double p) {
+  const double h = (static_cast<double>(m) - 1.0) * p / 100.0;
+  return {std::min(static_cast<std::size_t>(std::floor(h)), static_cast<std::size_t>(m - 1)), h};
+}
+double interpolate(const PercentileRanks& r, std::int64_t m, std::pair<double, double> v) {
+  const double v_hi = r.lo + 1 < static_cast<std::size_t>(m) ? v.second : v.first;
+  return v.first + (r.h - static_cast<double>(r.lo)) * (v_hi - v.first);
+}
+
+}  // namespace
+
+AtThreshold at_threshold(const RuleSetRows& rows, double t) {
   // Branch-free sums; an invalid row is never acceptable.
   std::int64_t included = 0, bt = 0, included_ok = 0;
   const double* m = rows.metric.data();
@@ -42,24 +80,14 @@ AtThreshold at_threshold(const RuleSetRows& rows, double t) {
     included += inc;
     included_ok += inc & ok;
   }
-  a.bt = bt;
-  a.at_i = included - included_ok;
-  a.bt_e = bt - included_ok;
-  a.rpi = a.bt > 0 ? static_cast<double>(a.at_i + a.bt_e) / static_cast<double>(a.bt) : kNaN;
-  a.precision = included > 0 ? static_cast<double>(included_ok) / static_cast<double>(included) : kNaN;
-  a.recall = a.bt > 0 ? static_cast<double>(included_ok) / static_cast<double>(a.bt) : kNaN;
-  return a;
+  return at_from_counts(t, bt, included, included_ok);
 }
 
 Switchover switchover(const RuleSetRows& rows) {
   Switchover s;
   const Counts c = count(rows);
-  if (c.included == 0) {
-    s.reason = "the rule set includes no valid setup";
-    return s;
-  }
-  if (c.excluded == 0) {
-    s.reason = "the rule set excludes no valid setup";
+  if (const char* why = switchover_undefined(c)) {
+    s.reason = why;
     return s;
   }
   s.defined = true;
@@ -87,19 +115,6 @@ std::vector<double> included_metric(const RuleSetRows& rows) {
   }
   return v;
 }
-
-namespace {
-
-// An order-preserving key of a double: key(a) < key(b) when a < b (-0.0 sorts just
-// below +0.0, which compare equal; NaN above +inf).
-std::uint64_t order_key(double v) {
-  // Branch-free: negatives flip every bit, non-negatives only the sign bit.
-  const auto u = std::bit_cast<std::uint64_t>(v);
-  const std::uint64_t negative = std::uint64_t{0} - (u >> 63);
-  return u ^ (negative | (std::uint64_t{1} << 63));
-}
-
-}  // namespace
 
 std::pair<double, double> select_metric(const RuleSetRows& rows, std::uint8_t need, std::size_t k) {
   // Radix selection on the keys, 16 bits at a time: one pass over the rows counts the
@@ -197,11 +212,163 @@ double included_percentile(const RuleSetRows& rows, double p) {
   const std::int64_t m = count(rows).included;
   if (m == 0) return kNaN;
   // The same arithmetic as percentile() on the included values.
-  const double h = (static_cast<double>(m) - 1.0) * p / 100.0;
-  const auto lo = std::min(static_cast<std::size_t>(std::floor(h)), static_cast<std::size_t>(m - 1));
-  const auto [v_lo, v_next] = select_metric(rows, kValid | kIncluded, lo);
-  const double v_hi = lo + 1 < static_cast<std::size_t>(m) ? v_next : v_lo;
-  return v_lo + (h - static_cast<double>(lo)) * (v_hi - v_lo);
+  const PercentileRanks r = percentile_ranks(m, p);
+  return interpolate(r, m, select_metric(rows, kValid | kIncluded, r.lo));
+}
+
+// ---- BinnedMetric ----
+
+BinnedMetric::BinnedMetric(const RuleSetRows& rows, int threads)
+    : rows_(rows), bins_(rows.bins), threads_(threads), slot_(kMetricBins, -1) {
+  if (!bins_.built()) throw std::logic_error("BinnedMetric: the rows were evaluated without metric bins");
+  counts_.total = static_cast<std::int64_t>(rows.flags.size());
+  for (std::size_t b = 0; b < kMetricBins; ++b) {
+    counts_.included += bins_.included[b];
+    counts_.excluded += bins_.excluded[b];
+  }
+  counts_.valid = counts_.included + counts_.excluded;
+  counts_.invalid = counts_.total - counts_.valid;
+}
+
+std::int64_t BinnedMetric::count_in(std::size_t b, std::uint8_t need) const {
+  return (need & kIncluded) != 0 ? bins_.included[b] : bins_.included[b] + bins_.excluded[b];
+}
+
+BinnedMetric::Rank BinnedMetric::locate(std::uint8_t need, std::size_t k) const {
+  Rank r;
+  std::int64_t before = 0;
+  const auto rank = static_cast<std::int64_t>(k);
+  while (r.bin + 1 < kMetricBins && before + count_in(r.bin, need) <= rank) before += count_in(r.bin++, need);
+  r.within = static_cast<std::size_t>(rank - before);
+  r.next = r.bin + 1;
+  while (r.next < kMetricBins && count_in(r.next, need) == 0) ++r.next;
+  return r;
+}
+
+void BinnedMetric::want_rank(const Rank& r, std::uint8_t need) {
+  wanted_.push_back(r.bin);
+  // Rank k + 1 lies in the next bin in use when k is its bin's last value.
+  if (static_cast<std::int64_t>(r.within) + 1 >= count_in(r.bin, need) && r.next < kMetricBins) {
+    wanted_.push_back(r.next);
+  }
+}
+
+void BinnedMetric::want_select(std::uint8_t need, std::size_t k) { want_rank(locate(need, k), need); }
+
+void BinnedMetric::want_at(double t) {
+  if (!std::isnan(t)) wanted_.push_back(bins_.scale.bin(t));
+}
+
+void BinnedMetric::want_included_percentile(double p) {
+  if (counts_.included == 0) return;
+  want_select(kValid | kIncluded, percentile_ranks(counts_.included, p).lo);
+}
+
+void BinnedMetric::open(std::size_t bin) {
+  wanted_.push_back(bin);
+  std::vector<std::size_t> todo;
+  for (const std::size_t b : wanted_) {
+    if (slot_[b] < 0 && std::find(todo.begin(), todo.end(), b) == todo.end()) todo.push_back(b);
+  }
+  wanted_.clear();
+  if (todo.empty()) return;
+  std::vector<std::uint8_t> take(kMetricBins, 0);
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    take[todo[i]] = 1;
+    slot_[todo[i]] = static_cast<std::int32_t>(opened_.size() + i);
+  }
+  opened_.resize(opened_.size() + todo.size());
+  // One pass over the rows, cut into a part per core; the parts' values are appended
+  // in part order (the order inside a bin does not change any result anyway).
+  const std::size_t n = rows_.flags.size();
+  const unsigned hw = std::max(1U, std::thread::hardware_concurrency());
+  const std::size_t parts = std::clamp<std::size_t>(threads_ > 0 ? static_cast<std::size_t>(threads_) : hw, 1,
+                                                    std::max<std::size_t>(1, n / (std::size_t{1} << 16)));
+  std::vector<std::vector<Opened>> found(parts, std::vector<Opened>(todo.size()));
+  const auto gather = [&](std::size_t part) {
+    const std::size_t begin = n * part / parts, end = n * (part + 1) / parts;
+    const double* m = rows_.metric.data();
+    const std::uint8_t* f = rows_.flags.data();
+    std::vector<Opened>& out = found[part];
+    for (std::size_t i = begin; i < end; ++i) {
+      if ((f[i] & kValid) == 0) continue;
+      const std::size_t b = bins_.scale.bin(m[i]);
+      if (take[b] == 0) continue;  // rarely taken: predicted
+      Opened& o = out[static_cast<std::size_t>(slot_[b]) - (opened_.size() - todo.size())];
+      o.values.push_back(m[i]);
+      o.included.push_back(static_cast<std::uint8_t>((f[i] & kIncluded) >> 1));
+    }
+  };
+  std::vector<std::thread> pool;
+  for (std::size_t p = 1; p < parts; ++p) pool.emplace_back(gather, p);
+  gather(0);
+  for (std::thread& t : pool) t.join();
+  for (std::size_t i = 0; i < todo.size(); ++i) {
+    Opened& o = opened_[opened_.size() - todo.size() + i];
+    for (const auto& part : found) {
+      o.values.insert(o.values.end(), part[i].values.begin(), part[i].values.end());
+      o.included.insert(o.included.end(), part[i].included.begin(), part[i].included.end());
+    }
+  }
+}
+
+std::pair<double, double> BinnedMetric::select(std::uint8_t need, std::size_t k) {
+  const Rank r = locate(need, k);
+  want_rank(r, need);
+  open(r.bin);
+  const auto values_of = [&](std::size_t b) {
+    const Opened& o = opened(b);
+    if ((need & kIncluded) == 0) return o.values;
+    std::vector<double> v;
+    for (std::size_t i = 0; i < o.values.size(); ++i) {
+      if (o.included[i] != 0) v.push_back(o.values[i]);
+    }
+    return v;
+  };
+  std::vector<double> cand = values_of(r.bin);
+  const auto at = cand.begin() + static_cast<std::ptrdiff_t>(r.within);
+  std::nth_element(cand.begin(), at, cand.end());
+  if (at + 1 != cand.end()) return {*at, *std::min_element(at + 1, cand.end())};
+  if (r.next >= kMetricBins) return {*at, *at};
+  const std::vector<double> next = values_of(r.next);
+  return {*at, *std::min_element(next.begin(), next.end())};
+}
+
+AtThreshold BinnedMetric::at(double t) {
+  if (std::isnan(t)) return at_from_counts(t, 0, counts_.included, 0);  // nothing is <= NaN
+  const std::size_t b = bins_.scale.bin(t);
+  open(b);
+  // Every bin below t's holds only values < t, every bin above only values > t.
+  std::int64_t bt = 0, included_ok = 0;
+  for (std::size_t c = 0; c < b; ++c) {
+    bt += bins_.included[c] + bins_.excluded[c];
+    included_ok += bins_.included[c];
+  }
+  const Opened& o = opened(b);
+  for (std::size_t i = 0; i < o.values.size(); ++i) {
+    const std::int64_t ok = o.values[i] <= t ? 1 : 0;
+    bt += ok;
+    included_ok += ok & o.included[i];
+  }
+  return at_from_counts(t, bt, counts_.included, included_ok);
+}
+
+Switchover BinnedMetric::switchover() {
+  Switchover s;
+  if (const char* why = switchover_undefined(counts_)) {
+    s.reason = why;
+    return s;
+  }
+  s.defined = true;
+  s.at = at(select(kValid, static_cast<std::size_t>(counts_.included - 1)).first);
+  return s;
+}
+
+double BinnedMetric::included_percentile(double p) {
+  const std::int64_t m = counts_.included;
+  if (m == 0) return kNaN;
+  const PercentileRanks r = percentile_ranks(m, p);
+  return interpolate(r, m, select(kValid | kIncluded, r.lo));
 }
 
 }  // namespace mountscreen::screen

@@ -58,4 +58,53 @@ double included_percentile(const RuleSetRows& rows, double p);
 // bucket that holds rank k: a few linear passes without copying every value.
 std::pair<double, double> select_metric(const RuleSetRows& rows, std::uint8_t need, std::size_t k);
 
+// The same metrics from the rows' bins (RuleSetRows::bins, counted during evaluation):
+// the counts come from the bins alone; an order statistic or a threshold opens the one
+// or two bins it falls in with a pass over the rows (on every core), and bins
+// announced beforehand are opened together in one pass. Results equal the functions
+// above exactly, whatever the bins' scale.
+class BinnedMetric {
+ public:
+  // `rows` must hold built bins and outlive this.
+  explicit BinnedMetric(const RuleSetRows& rows, int threads = 0);
+
+  [[nodiscard]] Counts counts() const { return counts_; }
+  // Announce a select(need, k) or an at(t) to come: their bins join the next pass.
+  void want_select(std::uint8_t need, std::size_t k);
+  void want_at(double t);
+  // As select_metric(rows, need, k).
+  std::pair<double, double> select(std::uint8_t need, std::size_t k);
+  // As at_threshold(rows, t).
+  AtThreshold at(double t);
+  // As switchover(rows) and included_percentile(rows, p).
+  Switchover switchover();
+  double included_percentile(double p);
+  // The ranks included_percentile(p) selects (none when nothing is included).
+  void want_included_percentile(double p);
+
+ private:
+  struct Opened {
+    std::vector<double> values;
+    std::vector<std::uint8_t> included;  // per value: 1 when its row is included
+  };
+  struct Rank {
+    std::size_t bin = 0;     // the bin holding rank k
+    std::size_t within = 0;  // k's rank inside it
+    std::size_t next = 0;    // the next bin holding a value of `need` (kMetricBins: none)
+  };
+  [[nodiscard]] std::int64_t count_in(std::size_t b, std::uint8_t need) const;
+  [[nodiscard]] Rank locate(std::uint8_t need, std::size_t k) const;
+  void want_rank(const Rank& r, std::uint8_t need);
+  void open(std::size_t bin);  // opens `bin` and every wanted bin in one pass
+  const Opened& opened(std::size_t bin) const { return opened_[static_cast<std::size_t>(slot_[bin])]; }
+
+  const RuleSetRows& rows_;
+  const MetricBins& bins_;
+  int threads_;
+  Counts counts_;
+  std::vector<std::size_t> wanted_;
+  std::vector<std::int32_t> slot_;  // per bin: its index in opened_, or -1
+  std::vector<Opened> opened_;
+};
+
 }  // namespace mountscreen::screen

@@ -22,35 +22,33 @@ expr::RuleSet load_rules(const std::string& path, const Dataset& data, const exp
   return std::move(*bound.rules);
 }
 
-double limit_threshold(const LimitSpec& limit, const RuleSetRows* reference_rows, const RuleSetRows& own_rows,
-                       std::string* source) {
-  if (limit.value) {
-    if (source) *source = "given with --limit";
-    return *limit.value;
+namespace {
+
+// Where the limit comes from, in words. `first` (compare) names the rule set whose
+// included values the default limit is a percentile of.
+std::string limit_source(const LimitSpec& limit, const expr::RuleSet* first) {
+  if (limit.value) return "given with --limit";
+  if (limit.reference != nullptr) {
+    return fmt::format("{:g}th percentile of {} over the setups {} includes", limit.percentile,
+                       limit.reference->metric, limit.reference->path);
   }
-  if (limit.reference != nullptr && reference_rows != nullptr) {
-    if (source) {
-      *source = fmt::format("{:g}th percentile of {} over the setups {} includes", limit.percentile,
-                            limit.reference->metric, limit.reference->path);
-    }
-    return included_percentile(*reference_rows, limit.percentile);
+  if (first != nullptr) {
+    return fmt::format("{:g}th percentile of {} over the setups {} includes", limit.percentile, first->metric,
+                       first->path);
   }
-  if (source) *source = fmt::format("{:g}th percentile over the setups this rule set includes", limit.percentile);
-  return included_percentile(own_rows, limit.percentile);
+  return fmt::format("{:g}th percentile over the setups this rule set includes", limit.percentile);
 }
 
-RuleSetReport report_for(const expr::RuleSet& rules, const RuleSetRows& rows, double limit, Switchover so) {
-  RuleSetReport r;
-  r.path = rules.path;
-  r.metric = rules.metric;
-  r.params = rules.params;
-  r.counts = count(rows);
-  for (std::size_t q = 0; q < rules.requirements.size(); ++q) {
-    r.requirements.push_back({rules.requirements[q].label, rows.fails[q], rows.alone[q]});
+}  // namespace
+
+double limit_threshold(const LimitSpec& limit, const RuleSetRows* reference_rows, const RuleSetRows& own_rows,
+                       std::string* source) {
+  if (source) *source = limit_source(limit, nullptr);
+  if (limit.value) return *limit.value;
+  if (limit.reference != nullptr && reference_rows != nullptr) {
+    return included_percentile(*reference_rows, limit.percentile);
   }
-  r.limit = at_threshold(rows, limit);
-  r.switchover = std::move(so);
-  return r;
+  return included_percentile(own_rows, limit.percentile);
 }
 
 ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const Dataset& data, const LimitSpec& limit,
@@ -61,29 +59,40 @@ ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const Datase
   eo.per_row_detail = per_row_detail;
   ScanStats scan;
   eo.stats = &scan;
+  eo.metric_bins = true;
   std::vector<RuleSetRows> rows = evaluate(all, data, eo);
-  const RuleSetRows* ref_rows = limit.reference != nullptr ? &rows.back() : nullptr;
 
-  // The switch-over thresholds do not depend on the limit: they are selected on
-  // another core while this one selects the limit (both only read `rows`).
-  std::future<std::vector<Switchover>> switchovers = std::async(std::launch::async, [&] {
-    std::vector<Switchover> out;
-    for (std::size_t i = 0; i < sets.size(); ++i) out.push_back(switchover(rows[i]));
-    return out;
-  });
+  // Every threshold from the bins counted during evaluation: the ranks to select are
+  // announced first, so each rule set's rows are passed over once for all of them.
+  std::vector<BinnedMetric> binned;
+  for (const RuleSetRows& r : rows) binned.emplace_back(r);
+  BinnedMetric* limit_from = nullptr;  // whose included values the limit is a percentile of
+  if (!limit.value) limit_from = limit.reference != nullptr ? &binned.back() : &binned.front();
+  if (limit_from != nullptr) limit_from->want_included_percentile(limit.percentile);
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    const Counts c = binned[i].counts();
+    if (c.included > 0 && c.excluded > 0) binned[i].want_select(kValid, static_cast<std::size_t>(c.included - 1));
+    if (limit.value) binned[i].want_at(*limit.value);
+  }
 
   ScreenRun run;
   run.report.dataset = data.path();
   run.report.rows = data.num_rows();
   run.report.scan = scan;
-  run.report.limit = limit_threshold(limit, ref_rows, rows.front(), &run.report.limit_source);
-  if (limit.reference == nullptr && !limit.value && sets.size() > 1) {
-    run.report.limit_source = fmt::format("{:g}th percentile of {} over the setups {} includes", limit.percentile,
-                                          sets.front()->metric, sets.front()->path);
-  }
-  std::vector<Switchover> so = switchovers.get();
+  run.report.limit = limit.value ? *limit.value : limit_from->included_percentile(limit.percentile);
+  run.report.limit_source = limit_source(limit, sets.size() > 1 ? sets.front() : nullptr);
   for (std::size_t i = 0; i < sets.size(); ++i) {
-    run.report.rule_sets.push_back(report_for(*sets[i], rows[i], run.report.limit, std::move(so[i])));
+    RuleSetReport r;
+    r.path = sets[i]->path;
+    r.metric = sets[i]->metric;
+    r.params = sets[i]->params;
+    r.counts = binned[i].counts();
+    for (std::size_t q = 0; q < sets[i]->requirements.size(); ++q) {
+      r.requirements.push_back({sets[i]->requirements[q].label, rows[i].fails[q], rows[i].alone[q]});
+    }
+    r.switchover = binned[i].switchover();
+    r.limit = binned[i].at(run.report.limit);
+    run.report.rule_sets.push_back(std::move(r));
   }
   if (limit.reference != nullptr) rows.pop_back();
   run.rows = std::move(rows);
@@ -232,7 +241,8 @@ std::string render_compare_text(const ScreenReport& r) {
   row("switch-over req. index", [](const RuleSetReport& s) {
     return s.switchover.defined ? num(s.switchover.at.rpi) : std::string("undefined");
   });
-  out += "\n" + scan_text(r.scan);
+  out += '\n';
+  out += scan_text(r.scan);
   return out;
 }
 

@@ -64,8 +64,6 @@ ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const Datase
 double limit_threshold(const LimitSpec& limit, const RuleSetRows* reference_rows,
                        const RuleSetRows& own_rows, std::string* source);
 
-RuleSetReport report_for(const expr::RuleSet& rules, const RuleSetRows& rows, double limit, Switchover so);
-
 std::string render_text(const ScreenReport& r);
 std::string render_json(const ScreenReport& r);
 // The paper's Table 2: one column per rule set.

@@ -27,6 +27,16 @@ RuleSetRows random_rows(std::mt19937& rng, std::size_t n, double p_include) {
   return r;
 }
 
+// The oracle of every selection: the metric values of the rows holding `need`, sorted.
+std::vector<double> sorted_selected(const RuleSetRows& r, std::uint8_t need) {
+  std::vector<double> out;
+  for (std::size_t i = 0; i < r.flags.size(); ++i) {
+    if ((r.flags[i] & need) == need) out.push_back(r.metric[i]);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 TEST(Percentile, LinearInterpolationLikeNumpy) {
   // numpy.percentile([1, 2, 3, 4], 95) = 3.85; ([10], p) = 10; ([1, 3], 50) = 2.
   EXPECT_DOUBLE_EQ(percentile({4, 1, 3, 2}, 95), 3.85);
@@ -82,6 +92,98 @@ TEST(Switchover, UndefinedWhenNothingOrEverythingIsIncluded) {
   EXPECT_FALSE(switchover(r).reason.empty());
 }
 
+// Bins as evaluate() counts them, with a chosen scale.
+void count_bins(RuleSetRows& r, const BinScale& scale) {
+  MetricBinCounter c(scale);
+  // In two uneven pieces, as workers add them.
+  const std::size_t half = r.flags.size() / 3;
+  c.add(r.metric.data(), r.flags.data(), half);
+  c.add(r.metric.data() + half, r.flags.data() + half, r.flags.size() - half);
+  r.bins = {};
+  c.flush_into(r.bins);
+}
+
+TEST(BinnedMetric, EqualsTheSortedOrderStatisticsAndDirectCountsForAnyScale) {
+  // Oracle: a sort of the selected values, and at_threshold's direct pass, on data
+  // with ties, a tight cluster, infinities, signed zeros, NaN (invalid) rows; binned at
+  // the right range, too narrow a range (values clamp into the edge bins), one value
+  // (every row in one bin) and no range at all.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int trial = 0; trial < 80; ++trial) {
+    RuleSetRows r;
+    const std::size_t n = 1 + static_cast<std::size_t>(u(rng) * (trial % 5 == 1 ? 50000 : 4000));
+    const double p_include = trial % 7 == 0 ? 0.0 : trial % 7 == 1 ? 1.0 : u(rng);
+    for (std::size_t i = 0; i < n; ++i) {
+      double v = 0.0;
+      switch (trial % 5) {
+        case 0: v = std::round(u(rng) * 20.0); break;
+        case 1: v = u(rng) < 0.98 ? 1.0 + std::round(u(rng) * 1e4) * 1e-12 : u(rng) * 1e6; break;
+        case 2: v = u(rng) < 0.01 ? -inf : u(rng) < 0.01 ? inf : u(rng) - 0.5; break;
+        case 3: v = u(rng) < 0.5 ? -0.0 : 0.0; break;
+        default: v = 0.4 + 11.5 * u(rng); break;
+      }
+      std::uint8_t f = u(rng) < 0.93 ? kValid : 0;
+      if (f != 0 && u(rng) < p_include) f |= kIncluded;
+      r.metric.push_back(f != 0 ? v : std::nan(""));
+      r.flags.push_back(f);
+    }
+    double lo = inf, hi = -inf;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (r.flags[i] != 0) lo = std::min(lo, r.metric[i]), hi = std::max(hi, r.metric[i]);
+    }
+    if (lo > hi) lo = hi = 0.0;
+    const double mid = lo + (hi - lo) / 2;
+    const BinScale scales[] = {BinScale::covering(lo, hi), BinScale::covering(lo, std::isfinite(mid) ? mid : lo),
+                               BinScale::covering(hi, hi), BinScale{}};
+    for (const BinScale& scale : scales) {
+      count_bins(r, scale);
+      const std::string where = "trial " + std::to_string(trial) + " shift " + std::to_string(scale.shift);
+      BinnedMetric b(r, 1 + trial % 2);
+      const Counts want = count(r);
+      EXPECT_EQ(b.counts().total, want.total) << where;
+      EXPECT_EQ(b.counts().valid, want.valid) << where;
+      EXPECT_EQ(b.counts().included, want.included) << where;
+      EXPECT_EQ(b.counts().invalid, want.invalid) << where;
+      for (const std::uint8_t need : {kValid, static_cast<std::uint8_t>(kValid | kIncluded)}) {
+        const std::vector<double> sorted = sorted_selected(r, need);
+        for (std::size_t k = 0; k < sorted.size(); k += 1 + sorted.size() / 23) {
+          if (k % 2 == 0) b.want_select(need, k);  // announced or not: the same answer
+          const auto [v, next] = b.select(need, k);
+          ASSERT_EQ(v, sorted[k]) << where << " k " << k;
+          ASSERT_EQ(next, k + 1 < sorted.size() ? sorted[k + 1] : sorted[k]) << where << " k " << k;
+        }
+        if (!sorted.empty() && need == (kValid | kIncluded)) {
+          ASSERT_EQ(b.included_percentile(95.0), percentile(sorted, 95.0)) << where;
+        }
+      }
+      const double thresholds[] = {lo, hi, mid, -inf, inf, std::nan(""), -0.0, 0.0, r.metric[n / 2], 1e300};
+      for (const double t : thresholds) {
+        const AtThreshold got = b.at(t), direct = at_threshold(r, t);
+        ASSERT_EQ(got.bt, direct.bt) << where << " t " << t;
+        ASSERT_EQ(got.at_i, direct.at_i) << where << " t " << t;
+        ASSERT_EQ(got.bt_e, direct.bt_e) << where << " t " << t;
+      }
+      const Switchover so = b.switchover(), direct = switchover(r);
+      ASSERT_EQ(so.defined, direct.defined) << where;
+      ASSERT_EQ(so.reason, direct.reason) << where;
+      if (so.defined) {
+        ASSERT_EQ(so.at.threshold, direct.at.threshold) << where;
+        ASSERT_EQ(so.at.bt, direct.at.bt) << where;
+        ASSERT_EQ(so.at.at_i, direct.at.at_i) << where;
+      }
+    }
+  }
+}
+
+TEST(BinnedMetric, RefusesRowsWithoutBins) {
+  RuleSetRows r;
+  r.metric = {1.0};
+  r.flags = {kValid};
+  EXPECT_THROW(BinnedMetric{r}, std::logic_error);
+}
+
 }  // namespace
 }  // namespace mountscreen::screen
 
@@ -112,11 +214,7 @@ TEST(SelectMetric, EqualsTheSortedOrderStatistics) {
       r.flags.push_back(f);
     }
     for (const std::uint8_t need : {kValid, static_cast<std::uint8_t>(kValid | kIncluded)}) {
-      std::vector<double> sorted;
-      for (std::size_t i = 0; i < n; ++i) {
-        if ((r.flags[i] & need) == need) sorted.push_back(r.metric[i]);
-      }
-      std::sort(sorted.begin(), sorted.end());
+      const std::vector<double> sorted = sorted_selected(r, need);
       for (std::size_t k = 0; k < sorted.size(); k += 1 + sorted.size() / 37) {
         const auto [v, next] = select_metric(r, need, k);
         ASSERT_EQ(v, sorted[k]) << "trial " << trial << " k " << k;
