@@ -1,4 +1,5 @@
 #include "engine/expr/program.hpp"
+#include "engine/expr/vector_clones.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,17 +7,7 @@
 
 #include "engine/expr/scalar_ops.hpp"
 
-// The block kernel is compiled for the baseline ISA and for AVX2 and chosen once at
-// load time (GCC's ifunc-based function multi-versioning). Only "avx2" is enabled, not
-// "fma": the same lane-wise IEEE operations run either way, so the results are
-// bit-identical to the scalar reference.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && \
-    !defined(__SANITIZE_ADDRESS__)
-#define MS_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define MS_VECTOR_CLONES
-#endif
-
+// The block kernel is compiled for the baseline ISA and for AVX2 (vector_clones.hpp).
 namespace mountscreen::expr {
 
 namespace {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "engine/expr/vector_clones.hpp"
 #include "engine/screen/evaluation.hpp"
 
 namespace mountscreen::screen {
@@ -15,14 +16,24 @@ BinScale BinScale::covering(double min, double max) {
   return s;
 }
 
-void MetricBinCounter::add(const double* metric, const std::uint8_t* flags, std::size_t n) {
-  std::uint32_t* c = counts_.data();
-  constexpr std::size_t kInvalid = 2 * kMetricBins;
+MS_VECTOR_CLONES void bin_slots(const BinScale& scale, const double* x, const std::uint8_t* f,
+                                std::size_t n, std::uint32_t* slot) {
+  const BinScale s = scale;  // in registers: the stores below cannot change it
   for (std::size_t i = 0; i < n; ++i) {
     // Arithmetic, not a branch: validity is as random as the data.
-    const std::size_t valid = flags[i] & kValid;
-    const std::size_t slot = 2 * scale_.bin(metric[i]) + ((flags[i] & kIncluded) >> 1);
-    ++c[valid * slot + (1 - valid) * kInvalid];
+    const std::uint32_t valid = f[i] & kValid;
+    const auto b = static_cast<std::uint32_t>(2 * s.bin(x[i])) + ((f[i] & kIncluded) >> 1);
+    slot[i] = valid * b + (1 - valid) * kInvalidSlot;
+  }
+}
+
+void MetricBinCounter::add(const double* metric, const std::uint8_t* flags, std::size_t n) {
+  std::uint32_t* c = counts_.data();
+  std::uint32_t slot[kSlotBlock];
+  for (std::size_t start = 0; start < n; start += kSlotBlock) {
+    const std::size_t m = std::min(kSlotBlock, n - start);
+    bin_slots(scale_, metric + start, flags + start, m, slot);
+    for (std::size_t i = 0; i < m; ++i) ++c[slot[i]];
   }
 }
 

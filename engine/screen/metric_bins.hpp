@@ -55,6 +55,13 @@ struct MetricBins {
   [[nodiscard]] bool built() const { return !included.empty(); }
 };
 
+// Per row: 2 * bin + included for a valid row, kInvalidSlot for another; rows a block
+// (at most kSlotBlock) at a time, vectorised.
+inline constexpr std::uint32_t kInvalidSlot = 2 * kMetricBins;
+inline constexpr std::size_t kSlotBlock = 256;
+void bin_slots(const BinScale& scale, const double* metric, const std::uint8_t* flags,
+               std::size_t n, std::uint32_t* slot);
+
 // A worker's counts while it evaluates: 32-bit, interleaved [2 * bin + included], one
 // more slot for the invalid rows (so the loop has no branch); added into MetricBins
 // after each read.

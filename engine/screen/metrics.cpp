@@ -272,7 +272,7 @@ void BinnedMetric::open(std::size_t bin) {
   }
   wanted_.clear();
   if (todo.empty()) return;
-  std::vector<std::uint8_t> take(kMetricBins, 0);
+  std::vector<std::uint8_t> take(kMetricBins + 1, 0);  // + 1: the invalid rows' slot
   for (std::size_t i = 0; i < todo.size(); ++i) {
     take[todo[i]] = 1;
     slot_[todo[i]] = static_cast<std::int32_t>(opened_.size() + i);
@@ -285,18 +285,29 @@ void BinnedMetric::open(std::size_t bin) {
   const std::size_t parts = std::clamp<std::size_t>(threads_ > 0 ? static_cast<std::size_t>(threads_) : hw, 1,
                                                     std::max<std::size_t>(1, n / (std::size_t{1} << 16)));
   std::vector<std::vector<Opened>> found(parts, std::vector<Opened>(todo.size()));
-  const auto gather = [&](std::size_t part) {
+  const std::size_t first_slot = opened_.size() - todo.size();
+  const auto gather = [&, scale = bins_.scale](std::size_t part) {
     const std::size_t begin = n * part / parts, end = n * (part + 1) / parts;
     const double* m = rows_.metric.data();
     const std::uint8_t* f = rows_.flags.data();
+    const std::uint8_t* wanted = take.data();
     std::vector<Opened>& out = found[part];
-    for (std::size_t i = begin; i < end; ++i) {
-      if ((f[i] & kValid) == 0) continue;
-      const std::size_t b = bins_.scale.bin(m[i]);
-      if (take[b] == 0) continue;  // rarely taken: predicted
-      Opened& o = out[static_cast<std::size_t>(slot_[b]) - (opened_.size() - todo.size())];
-      o.values.push_back(m[i]);
-      o.included.push_back(static_cast<std::uint8_t>((f[i] & kIncluded) >> 1));
+    // Which rows fall in a wanted bin, a block at a time with no branch (the scale in
+    // registers), then the few that do are appended.
+    std::uint32_t slot[kSlotBlock];
+    for (std::size_t start = begin; start < end; start += kSlotBlock) {
+      const std::size_t len = std::min(kSlotBlock, end - start);
+      bin_slots(scale, m + start, f + start, len, slot);
+      std::uint32_t any = 0;
+      for (std::size_t i = 0; i < len; ++i) any |= wanted[slot[i] >> 1];
+      if (any == 0) continue;
+      for (std::size_t i = 0; i < len; ++i) {
+        if (wanted[slot[i] >> 1] == 0) continue;
+        const std::size_t r = start + i;
+        Opened& o = out[static_cast<std::size_t>(slot_[slot[i] >> 1]) - first_slot];
+        o.values.push_back(m[r]);
+        o.included.push_back(static_cast<std::uint8_t>((f[r] & kIncluded) >> 1));
+      }
     }
   };
   std::vector<std::thread> pool;
@@ -304,7 +315,7 @@ void BinnedMetric::open(std::size_t bin) {
   gather(0);
   for (std::thread& t : pool) t.join();
   for (std::size_t i = 0; i < todo.size(); ++i) {
-    Opened& o = opened_[opened_.size() - todo.size() + i];
+    Opened& o = opened_[first_slot + i];
     for (const auto& part : found) {
       o.values.insert(o.values.end(), part[i].values.begin(), part[i].values.end());
       o.included.insert(o.included.end(), part[i].included.begin(), part[i].included.end());
