@@ -873,10 +873,14 @@ ParseResult parse_rule_file(const std::string& path, const ParseLimits& limits) 
   std::string text;
   if (in) {
     // Read at most one byte past the limit: enough to know the file is too large
-    // without reading a huge file into memory.
-    text.resize(effective_max_bytes(limits) + 1);
-    in.read(text.data(), static_cast<std::streamsize>(text.size()));
-    text.resize(static_cast<std::size_t>(in.gcount()));
+    // without reading a huge file into memory. In small steps: a rule file is a few
+    // hundred bytes, and a buffer of the whole limit would be zeroed for nothing.
+    const std::size_t cap = effective_max_bytes(limits) + 1;
+    char buf[4096];
+    while (text.size() < cap && in) {
+      in.read(buf, static_cast<std::streamsize>(std::min(sizeof buf, cap - text.size())));
+      text.append(buf, static_cast<std::size_t>(in.gcount()));
+    }
   }
   if (!in && !in.eof()) {
     ParseResult r;
