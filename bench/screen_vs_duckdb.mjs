@@ -9,7 +9,9 @@
 //          REPEAT
 //  DuckDB: SELECT count(*) FILTER (WHERE EA_CG_z <= 1250*Gamma_5_1_5 + 95.7) FROM
 //          read_parquet(FILE) with THREADS threads, best of REPEAT (instance created
-//          once, before timing)
+//          once, before timing); for scale, the same count also summing VDV (the three
+//          columns screen decodes) and the count with quantile_cont(VDV, 0.95) of the
+//          included rows (screen's limit threshold, which must agree)
 // Also the CPU time (user + sys) of each: the child's rusage for screen,
 // process.cpuUsage() around the query for DuckDB (its threads run in this process).
 // Prints one JSON object; fails when the included counts differ.
@@ -31,9 +33,18 @@ const lit = (s) => `'${s.replace(/'/g, "''")}'`;
 const instance = await DuckDBInstance.create(':memory:', { threads });
 const conn = await instance.connect();
 const rows = Number((await conn.runAndReadAll(`SELECT num_rows FROM parquet_file_metadata(${lit(file)})`)).getRowObjectsJS()[0].num_rows);
-const sql = `SELECT count(*) FILTER (WHERE EA_CG_z <= 1250*Gamma_5_1_5 + 95.7) AS n FROM read_parquet(${lit(file)})`;
+const cond = 'EA_CG_z <= 1250*Gamma_5_1_5 + 95.7';
+const sql = `SELECT count(*) FILTER (WHERE ${cond}) AS n FROM read_parquet(${lit(file)})`;
+// Two more DuckDB queries, for scale only (the target is the bare count above): the
+// count while also reading the metric column (the three columns screen must decode),
+// and the count with the limit threshold (quantile_cont of the included VDVs: the
+// first number of screen's report beyond the counts).
+const sqlThree = `SELECT count(*) FILTER (WHERE ${cond}) AS n, sum(VDV) AS s FROM read_parquet(${lit(file)})`;
+const sqlLimit = `SELECT count(*) FILTER (WHERE inc) AS n, quantile_cont(VDV, 0.95) FILTER (WHERE inc) AS q95
+  FROM (SELECT VDV, ${cond} AS inc FROM read_parquet(${lit(file)}))`;
 const ms = (t0) => Number(process.hrtime.bigint() - t0) / 1e6;
-const ours = [], duck = [], oursCpu = [], duckCpu = [];
+const ours = [], duck = [], oursCpu = [], duckCpu = [], duckThree = [], duckLimit = [];
+let q95 = null;
 let report = null, count = null;
 const launcher = spawn('/usr/bin/python3', [path.join(here, 'launcher.py')], { stdio: ['pipe', 'pipe', 'inherit'] });
 const replies = readline.createInterface({ input: launcher.stdout })[Symbol.asyncIterator]();
@@ -56,11 +67,19 @@ for (let i = 0; i < repeat; i++) {
   duck.push(ms(t0));
   const c1 = process.cpuUsage(c0);
   duckCpu.push((c1.user + c1.system) / 1000);
+  const t1 = process.hrtime.bigint();
+  await conn.runAndReadAll(sqlThree);
+  duckThree.push(ms(t1));
+  const t2 = process.hrtime.bigint();
+  q95 = Number((await conn.runAndReadAll(sqlLimit)).getRowObjectsJS()[0].q95);
+  duckLimit.push(ms(t2));
 }
 launcher.stdin.end();
-if (report.n_included !== count) {
+if (report.n_included !== count || Math.abs(q95 - report.limit.value) > 1e-12 * Math.abs(q95)) {
+  process.stderr.write(`limit: screen ${report.limit.value}, DuckDB quantile_cont ${q95}\n`);
   process.stderr.write(`MISMATCH: screen includes ${report.n_included}, DuckDB counts ${count}\n`);
   process.exit(1);
 }
 process.stdout.write(JSON.stringify({ rows, threads: Number(threads), loadavg: os.loadavg(), spawn_true_ms: spawnMs, ours_ms: ours, duck_ms: duck, ours_cpu_ms: oursCpu, duck_cpu_ms: duckCpu,
+  duck_three_ms: duckThree, duck_limit_ms: duckLimit,
   n_included: count, limit: report.limit.value, switch_over: report.switch_over.value }) + '\n');

@@ -32,6 +32,8 @@ console.log(`${r.rows} rows x 219 columns, zstd; rule: EA_CG_z <= 1250*Gamma[5][
 console.log(`screen (full report)   ${rate(o).padStart(7)} M rows/s (${o.toFixed(1)} ms, whole process)`);
 console.log(`DuckDB count(*) FILTER ${rate(d).padStart(7)} M rows/s (${d.toFixed(1)} ms)`);
 console.log(`ratio ours/DuckDB ${(d / o).toFixed(2)}   (included ${r.n_included} in both; limit ${r.limit}, switch-over ${r.switch_over})`);
+const d3 = best(r.duck_three_ms), dl = best(r.duck_limit_ms);
+console.log(`for scale: DuckDB count + sum(VDV) (the 3 columns screen decodes) ${d3.toFixed(1)} ms, ratio ${(d3 / o).toFixed(2)}; count + quantile_cont (the limit) ${dl.toFixed(1)} ms, ratio ${(dl / o).toFixed(2)}`);
 const floor = best(r.spawn_true_ms);
 console.log(`net of the launcher spawn floor (/bin/true: ${floor.toFixed(1)} ms): screen ${(o - floor).toFixed(1)} ms, ratio ${(d / (o - floor)).toFixed(2)}`);
 const oc = best(r.ours_cpu_ms), dc = best(r.duck_cpu_ms);
