@@ -4,6 +4,8 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <functional>
+#include <future>
 #include <limits>
 #include <map>
 #include <thread>
@@ -35,8 +37,8 @@ struct Worker {
 
 // The metric's bin scale: from the file's statistics when it has them, else from the
 // first batches read (values beyond that range share the edge bins: still exact).
-BinScale metric_scale(const Dataset& data, const std::string& name, const std::vector<BatchView>& views,
-                      std::size_t count, std::size_t column) {
+BinScale metric_scale(const Dataset& data, const std::string& name,
+                      const std::vector<BatchView>& views, std::size_t count, std::size_t column) {
   if (const auto b = data.value_bounds(name)) return BinScale::covering(b->first, b->second);
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (std::size_t k = 0; k < count; ++k) {
@@ -62,7 +64,8 @@ void record(const expr::BatchOutput& res, std::size_t n, const double* metric, s
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t i = 0; i < n; ++i) m[i] = valid[i] != 0 ? metric[i] : kNaN;
   for (std::size_t i = 0; i < n; ++i) {
-    flags[i] = static_cast<std::uint8_t>((valid[i] != 0 ? kValid : 0) | (included[i] != 0 ? kIncluded : 0));
+    flags[i] = static_cast<std::uint8_t>((valid[i] != 0 ? kValid : 0) |
+                                         (included[i] != 0 ? kIncluded : 0));
   }
   // A requirement fails a valid row that it does not pass; it alone excludes the row
   // when no other requirement fails it.
@@ -84,7 +87,8 @@ void record(const expr::BatchOutput& res, std::size_t n, const double* metric, s
     for (std::size_t q = 0; q < nq; ++q) {
       const std::uint8_t* p = res.passes[q].data();
       std::uint32_t a = 0;
-      for (std::size_t i = 0; i < n; ++i) a += static_cast<std::uint32_t>((nf[i] == 1) & valid[i] & (p[i] ^ 1U));
+      for (std::size_t i = 0; i < n; ++i)
+        a += static_cast<std::uint32_t>((nf[i] == 1) & valid[i] & (p[i] ^ 1U));
       alone[q] += a;
     }
   }
@@ -100,15 +104,17 @@ void record(const expr::BatchOutput& res, std::size_t n, const double* metric, s
       }
     }
     rows.first_failing[offset + i] = first;
-    rows.ids[offset + i] = id_column >= 0 ? static_cast<std::int64_t>(view.values[static_cast<std::size_t>(id_column)][view_start + i])
-                                          : row_base + static_cast<std::int64_t>(view_start + i);
+    rows.ids[offset + i] =
+        id_column >= 0 ? static_cast<std::int64_t>(
+                             view.values[static_cast<std::size_t>(id_column)][view_start + i])
+                       : row_base + static_cast<std::int64_t>(view_start + i);
   }
 }
 
 }  // namespace
 
-std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_sets, const Dataset& data,
-                                  const EvaluateOptions& options) {
+std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_sets,
+                                  const Dataset& data, const EvaluateOptions& options) {
   // The union of the columns every rule set reads.
   std::vector<std::string> names;
   std::map<std::string, std::size_t> index;
@@ -129,7 +135,8 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
   std::vector<std::vector<std::vector<std::uint8_t>>> reads(rule_sets.size());
   for (std::size_t r = 0; r < rule_sets.size(); ++r) {
     for (const auto& c : rule_sets[r]->columns) slots[r].push_back(index.at(c));
-    metric_col[r] = index.at(rule_sets[r]->columns[static_cast<std::size_t>(rule_sets[r]->metric_slot)]);
+    metric_col[r] =
+        index.at(rule_sets[r]->columns[static_cast<std::size_t>(rule_sets[r]->metric_slot)]);
     for (const auto& q : rule_sets[r]->requirements) {
       std::vector<std::uint8_t> used(rule_sets[r]->columns.size(), 0);
       collect_slots(q.condition, used);
@@ -140,7 +147,8 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
 
   const std::size_t n_batches = data.num_batches();
   std::vector<std::size_t> batch_offset(n_batches + 1, 0);
-  for (std::size_t b = 0; b < n_batches; ++b) batch_offset[b + 1] = batch_offset[b] + data.batch_rows(b);
+  for (std::size_t b = 0; b < n_batches; ++b)
+    batch_offset[b + 1] = batch_offset[b] + data.batch_rows(b);
   const std::size_t n = batch_offset[n_batches];
 
   std::vector<RuleSetRows> out(rule_sets.size());
@@ -157,7 +165,8 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
   }
 
   const unsigned hw = std::max(1U, std::thread::hardware_concurrency());
-  const auto threads = static_cast<std::size_t>(options.threads > 0 ? static_cast<unsigned>(options.threads) : hw);
+  const auto threads =
+      static_cast<std::size_t>(options.threads > 0 ? static_cast<unsigned>(options.threads) : hw);
   std::vector<Worker> workers(threads);
   for (Worker& w : workers) {
     for (std::size_t r = 0; r < rule_sets.size(); ++r) {
@@ -168,14 +177,25 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
   }
 
   // Batches are read `threads` at a time (decoded side by side), then cut into pieces
-  // of rows that the workers take in turn.
-  std::vector<BatchView> views;
-  // Per batch of a read: per rule set, per requirement, what the statistics decide
-  // (empty: nothing); per column, whether it is left unread.
-  std::vector<std::vector<std::vector<expr::Truth>>> decided;
-  std::vector<std::vector<std::uint8_t>> skip;
-  for (std::size_t first = 0; first < n_batches; first += threads) {
-    const std::size_t count = std::min(threads, n_batches - first);
+  // of rows that the workers take in turn. The next read runs while this one is
+  // evaluated (two sets of views, used in turn): the cores that one phase leaves idle
+  // at its end, the other fills.
+  struct Group {
+    std::size_t first = 0, count = 0;
+    std::vector<BatchView> views;
+    // Per batch: per rule set, per requirement, what the statistics decide (empty:
+    // nothing); per column, whether it is left unread.
+    std::vector<std::vector<std::vector<expr::Truth>>> decided;
+    std::vector<std::vector<std::uint8_t>> skip;
+    std::int64_t n_decided = 0;
+  };
+  const auto prepare = [&](Group& g, std::size_t first) {
+    g.first = first;
+    g.count = std::min(threads, n_batches - first);
+    const std::size_t count = g.count;
+    auto& decided = g.decided;
+    auto& skip = g.skip;
+    g.n_decided = 0;
     decided.assign(count, std::vector<std::vector<expr::Truth>>(rule_sets.size()));
     skip.assign(count, std::vector<std::uint8_t>(names.size(), 0));
     for (std::size_t k = 0; k < count && options.use_statistics; ++k) {
@@ -196,7 +216,7 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
         for (std::size_t q = 0; q < reqs.size(); ++q) {
           d[q] = expr::truth_of(reqs[q].condition, slot_ranges);
           any |= d[q] != expr::Truth::unknown;
-          scan.decided += d[q] != expr::Truth::unknown;
+          g.n_decided += d[q] != expr::Truth::unknown;
           if (d[q] != expr::Truth::unknown) continue;
           for (std::size_t s = 0; s < slots[r].size(); ++s) {
             if (reads[r][q][s]) needed[slots[r][s]] = 1;
@@ -206,16 +226,33 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
       }
       for (std::size_t c = 0; c < names.size(); ++c) skip[k][c] = needed[c] == 0;
     }
-    data.read_views(first, count, names, views, &skip);
+    data.read_views(first, count, names, g.views, &skip);
+  };
+  Group groups[2];
+  if (n_batches > 0) prepare(groups[0], 0);
+  for (std::size_t gi = 0; n_batches > 0; ++gi) {
+    Group& group = groups[gi % 2];
+    const std::size_t first = group.first, count = group.count;
+    const std::vector<BatchView>& views = group.views;
+    const auto& decided = group.decided;
+    const auto& skip = group.skip;
+    const bool last = first + count >= n_batches;
+    std::future<void> read_ahead;
+    if (!last)
+      read_ahead =
+          std::async(std::launch::async, prepare, std::ref(groups[(gi + 1) % 2]), first + count);
+    scan.decided += group.n_decided;
     if (options.metric_bins && first == 0) {
       for (std::size_t r = 0; r < rule_sets.size(); ++r) {
-        const BinScale scale = metric_scale(data, names[metric_col[r]], views, count, metric_col[r]);
+        const BinScale scale =
+            metric_scale(data, names[metric_col[r]], views, count, metric_col[r]);
         for (Worker& w : workers) w.bins.emplace_back(scale);
       }
     }
     scan.batches += static_cast<std::int64_t>(count);
     for (std::size_t k = 0; k < count; ++k) {
-      for (std::size_t c = 0; c < names.size(); ++c) (skip[k][c] ? scan.chunks_skipped : scan.chunks_read)++;
+      for (std::size_t c = 0; c < names.size(); ++c)
+        (skip[k][c] ? scan.chunks_skipped : scan.chunks_read)++;
     }
     struct Piece {
       std::size_t view, begin, end;
@@ -245,14 +282,16 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
               in.validity.clear();
               for (const std::size_t k : slots[r]) {
                 in.columns.push_back(view.values[k] != nullptr ? view.values[k] + start : nullptr);
-                in.validity.push_back(view.validity[k] != nullptr ? view.validity[k] + start : nullptr);
+                in.validity.push_back(view.validity[k] != nullptr ? view.validity[k] + start
+                                                                  : nullptr);
               }
               prog.run(in, w.result, decided[piece.view][r]);
-              record(w.result, rows, view.values[metric_col[r]] + start, base + start, view, start, id_column,
-                     static_cast<std::int64_t>(base), options.per_row_detail, out[r], w.fails[r], w.alone[r],
-                     w.n_failed);
+              record(w.result, rows, view.values[metric_col[r]] + start, base + start, view, start,
+                     id_column, static_cast<std::int64_t>(base), options.per_row_detail, out[r],
+                     w.fails[r], w.alone[r], w.n_failed);
               if (options.metric_bins) {
-                w.bins[r].add(out[r].metric.data() + base + start, out[r].flags.data() + base + start, rows);
+                w.bins[r].add(out[r].metric.data() + base + start,
+                              out[r].flags.data() + base + start, rows);
               }
             }
           }
@@ -272,9 +311,12 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
     for (Worker& w : workers) {
       for (std::size_t r = 0; r < w.bins.size(); ++r) w.bins[r].flush_into(out[r].bins);
     }
+    if (last) break;
+    read_ahead.get();  // a read error surfaces here, after the batches before it
   }
   if (options.metric_bins && n_batches == 0) {
-    for (std::size_t r = 0; r < rule_sets.size(); ++r) MetricBinCounter(BinScale{}).flush_into(out[r].bins);
+    for (std::size_t r = 0; r < rule_sets.size(); ++r)
+      MetricBinCounter(BinScale{}).flush_into(out[r].bins);
   }
   for (const Worker& w : workers) {
     for (std::size_t r = 0; r < rule_sets.size(); ++r) {
