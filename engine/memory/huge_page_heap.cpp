@@ -30,6 +30,8 @@ constexpr std::size_t kHugePageBytes = std::size_t{2} << 20;
 constexpr std::size_t kHeapBytes = std::size_t{1} << 30;
 constexpr std::size_t kMmapThreshold = std::size_t{32} << 20;  // glibc's maximum
 
+void* volatile spacer = nullptr;  // see huge_page_heap()
+
 std::uintptr_t round_up(std::uintptr_t n, std::uintptr_t to) { return (n + to - 1) / to * to; }
 
 __attribute__((constructor)) void huge_page_heap() {
@@ -47,10 +49,16 @@ __attribute__((constructor)) void huge_page_heap() {
   ::madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);
   // Only whole, aligned 2 MiB ranges become huge pages: a spacer up to the first
   // boundary (never freed, touched only at its header) moves the allocations that
-  // follow onto them.
-  const std::uintptr_t boundary = round_up(lo + 4096, kHugePageBytes);
-  static void* spacer = std::malloc(boundary - lo - 4096);
-  (void)spacer;
+  // follow onto them. It starts where the free top of the heap starts, which is below
+  // `lo` when start-up code already allocated: a probe larger than any free block
+  // finds it (and, freed, merges back into the top).
+  void* volatile probe = std::malloc(std::size_t{64} << 10);
+  const auto top = reinterpret_cast<std::uintptr_t>(probe);
+  std::free(probe);
+  const std::uintptr_t boundary = round_up(top + 4096, kHugePageBytes);
+  // volatile, as above: an unused malloc may be elided (GCC did, so the spacer never
+  // existed and the first 1.4 MB of allocations paid a 4 KiB fault each).
+  spacer = std::malloc(boundary - top - 64);
 }
 #endif
 
