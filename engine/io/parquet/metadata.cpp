@@ -1,5 +1,6 @@
 #include "engine/io/parquet/metadata.hpp"
 
+#include <algorithm>
 #include <fmt/format.h>
 
 namespace mountscreen::io::parquet {
@@ -84,6 +85,18 @@ void list(CompactReader& r, const FieldHeader& h, CType element, F&& each) {
   const ListHeader l = r.read_list_header();
   if (l.size > 0 && l.element != element) r.fail("list of unexpected element type");
   for (std::uint32_t i = 0; i < l.size; ++i) each();
+}
+
+// A list read into `out`, sized once up front (bounded by the bytes left): the
+// footer of a wide file holds thousands of column chunks, and growing the vector
+// moved each of them several times.
+template <class T, class F>
+void list_into(CompactReader& r, const FieldHeader& h, CType element, std::vector<T>& out, F&& read_one) {
+  r.expect(h, CType::list);
+  const ListHeader l = r.read_list_header();
+  if (l.size > 0 && l.element != element) r.fail("list of unexpected element type");
+  out.reserve(out.size() + std::min<std::size_t>(l.size, r.remaining()));
+  for (std::uint32_t i = 0; i < l.size; ++i) out.push_back(read_one());
 }
 
 LogicalType read_logical(CompactReader& r) {
@@ -248,10 +261,10 @@ ColumnMetaData read_column_meta(CompactReader& r) {
         m.type = i32(r, h);
         return true;
       case 2:
-        list(r, h, CType::i32, [&] { m.encodings.push_back(r.read_i32()); });
+        list_into(r, h, CType::i32, m.encodings, [&] { return r.read_i32(); });
         return true;
       case 3:
-        list(r, h, CType::binary, [&] { m.path_in_schema.emplace_back(r.read_binary()); });
+        list_into(r, h, CType::binary, m.path_in_schema, [&] { return std::string(r.read_binary()); });
         return true;
       case 4:
         m.codec = i32(r, h);
@@ -308,7 +321,7 @@ RowGroup read_row_group(CompactReader& r) {
   read_struct(r, [&](const FieldHeader& h) {
     switch (h.id) {
       case 1:
-        list(r, h, CType::structure, [&] { g.columns.push_back(read_column_chunk(r)); });
+        list_into(r, h, CType::structure, g.columns, [&] { return read_column_chunk(r); });
         return true;
       case 2:
         g.total_byte_size = i64(r, h);
@@ -333,13 +346,13 @@ FileMetaData read_file_metadata(CompactReader& r) {
         m.version = i32(r, h);
         return true;
       case 2:
-        list(r, h, CType::structure, [&] { m.schema.push_back(read_schema_element(r)); });
+        list_into(r, h, CType::structure, m.schema, [&] { return read_schema_element(r); });
         return true;
       case 3:
         m.num_rows = i64(r, h);
         return true;
       case 4:
-        list(r, h, CType::structure, [&] { m.row_groups.push_back(read_row_group(r)); });
+        list_into(r, h, CType::structure, m.row_groups, [&] { return read_row_group(r); });
         return true;
       case 5:
         list(r, h, CType::structure, [&] {

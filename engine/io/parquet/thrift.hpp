@@ -74,6 +74,9 @@ class CompactReader {
   [[noreturn]] void fail(const std::string& message) const;
 
   [[nodiscard]] std::size_t position() const { return pos_; }
+  // Bytes not yet read: a bound on how many elements a list can still hold (each takes
+  // at least one), so a damaged size never sizes an allocation.
+  [[nodiscard]] std::size_t remaining() const { return data_.size() - pos_; }
   // The bytes [from, position()) already read.
   [[nodiscard]] std::string_view consumed_since(std::size_t from) const {
     return {reinterpret_cast<const char*>(data_.data() + from), pos_ - from};
