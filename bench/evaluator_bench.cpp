@@ -12,6 +12,11 @@
 //                    thresholds (screen::select_metric) over the per-row outputs of
 //                    that rule on 2^20 rows: rank n_included among the valid rows, and
 //                    the 95th percentile among the included ones; items = rows.
+//   BM_MetricBinCount  what evaluate() adds per row for the thresholds: counting the
+//                    rows per metric bin (screen::MetricBinCounter); items = rows.
+//   BM_BinnedThresholds  every threshold of the report from those bins
+//                    (screen::BinnedMetric): counts, the limit, the switch-over and
+//                    BT/AT-I/BT-E at both, one gathering pass; items = rows.
 // The target: >= 500 M row-comparisons/s per core for this rule.
 #include <benchmark/benchmark.h>
 
@@ -34,9 +39,11 @@ using namespace mountscreen;
 constexpr std::size_t kRows = std::size_t{1} << 20;
 
 expr::RuleSet line_rule() {
-  const auto parsed = grammar::parse_rules("require line: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\n", "line.req");
+  const auto parsed =
+      grammar::parse_rules("require line: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\n", "line.req");
   if (!parsed.ok()) throw std::runtime_error("line.req does not parse");
-  const std::vector<expr::ColumnInfo> columns = {{"VDV", true}, {"EA_CG_z", true}, {"Gamma_5_1_5", true}};
+  const std::vector<expr::ColumnInfo> columns = {
+      {"VDV", true}, {"EA_CG_z", true}, {"Gamma_5_1_5", true}};
   auto bound = expr::bind(parsed.file, columns);
   if (!bound.rules) throw std::runtime_error("line.req does not bind");
   return *bound.rules;
@@ -83,7 +90,8 @@ void run_program(benchmark::State& state, bool masked) {
     }
     benchmark::DoNotOptimize(included);
   }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(kRows));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(kRows));
   state.counters["included"] = static_cast<double>(included);
   state.counters["rows"] = static_cast<double>(kRows);
 }
@@ -120,16 +128,59 @@ void BM_SwitchoverSelect(benchmark::State& state) {
   const screen::RuleSetRows rows = line_rows();
   const auto k = static_cast<std::size_t>(screen::count(rows).included - 1);
   for (auto _ : state) benchmark::DoNotOptimize(screen::select_metric(rows, screen::kValid, k));
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(kRows));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(kRows));
 }
 
 void BM_LimitSelect(benchmark::State& state) {
   const screen::RuleSetRows rows = line_rows();
   for (auto _ : state) benchmark::DoNotOptimize(screen::included_percentile(rows, 95.0));
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(kRows));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(kRows));
+}
+
+screen::BinScale vdv_scale(const screen::RuleSetRows& rows) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (const double v : rows.metric) {
+    if (!std::isnan(v)) lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  return screen::BinScale::covering(lo, hi);
+}
+
+void BM_MetricBinCount(benchmark::State& state) {
+  const screen::RuleSetRows rows = line_rows();
+  screen::MetricBinCounter counter(vdv_scale(rows));
+  screen::MetricBins bins;
+  for (auto _ : state) {
+    counter.add(rows.metric.data(), rows.flags.data(), kRows);
+    state.PauseTiming();
+    counter.flush_into(bins);
+    state.ResumeTiming();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(kRows));
+}
+
+void BM_BinnedThresholds(benchmark::State& state) {
+  screen::RuleSetRows rows = line_rows();
+  screen::MetricBinCounter counter(vdv_scale(rows));
+  counter.add(rows.metric.data(), rows.flags.data(), kRows);
+  counter.flush_into(rows.bins);
+  for (auto _ : state) {
+    screen::BinnedMetric b(rows, 1);  // one thread: a per-core figure
+    b.want_included_percentile(95.0);
+    b.want_select(screen::kValid, static_cast<std::size_t>(b.counts().included - 1));
+    const double limit = b.included_percentile(95.0);
+    benchmark::DoNotOptimize(b.at(limit));
+    benchmark::DoNotOptimize(b.switchover());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(kRows));
 }
 
 BENCHMARK(BM_ProgramLine)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_MetricBinCount)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_BinnedThresholds)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_SwitchoverSelect)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_LimitSelect)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_ProgramLineMasked)->Unit(benchmark::kMillisecond)->MinTime(0.5);
