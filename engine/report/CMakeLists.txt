@@ -1,32 +1,58 @@
-# The HTML report. Its charts are drawn by Vega-Lite; the pinned minified builds of
-# vega, vega-lite and vega-embed (web/package-lock.json, installed into
-# web/node_modules by scripts/install-report-web.sh) are embedded into the library at
-# build time, so a report is one file that needs no network.
+# The HTML report. Its charts are Vega-Lite specifications (chart_specs.mjs) compiled
+# to Vega at build time (compile_charts.mjs, with node and the pinned vega-lite), so a
+# report carries and parses only the Vega runtime: the pinned minified builds of vega
+# and vega-embed (web/package-lock.json, installed into web/node_modules by
+# scripts/install-report-web.sh) and the compiled charts are embedded into the
+# library at build time, so a report is one file that needs no network.
 set(REPORT_WEB_DIR ${CMAKE_CURRENT_SOURCE_DIR}/web/node_modules)
 set(REPORT_JS
   ${REPORT_WEB_DIR}/vega/build/vega.min.js
-  ${REPORT_WEB_DIR}/vega-lite/build/vega-lite.min.js
   ${REPORT_WEB_DIR}/vega-embed/build/vega-embed.min.js)
-foreach(js IN LISTS REPORT_JS)
+set(REPORT_VEGA_LITE ${REPORT_WEB_DIR}/vega-lite/build/vega-lite.js)
+foreach(js IN LISTS REPORT_JS REPORT_VEGA_LITE)
   if(NOT EXISTS ${js})
     message(FATAL_ERROR
       "mountscreen_report: ${js} is missing.\n"
-      "The report inlines the pinned Vega-Lite libraries; install them with\n"
+      "The report inlines the pinned Vega libraries and compiles its charts with the\n"
+      "pinned Vega-Lite; install them with\n"
       "  bash scripts/install-report-web.sh\n"
       "(scripts/install-deps.sh runs it too), then configure again.")
   endif()
 endforeach()
+find_program(MOUNTSCREEN_NODE node)
+if(NOT MOUNTSCREEN_NODE)
+  message(FATAL_ERROR
+    "mountscreen_report: node (Node.js) not found.\n"
+    "The report's charts are compiled from Vega-Lite to Vega at build time with node;\n"
+    "install it with scripts/install-deps.sh (Debian package nodejs), or pass\n"
+    "-DMOUNTSCREEN_NODE=/path/to/node.")
+endif()
 
-set(REPORT_ASSETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp)
+set(REPORT_CHARTS_JSON ${CMAKE_CURRENT_BINARY_DIR}/report_charts.json)
 add_custom_command(
-  OUTPUT ${REPORT_ASSETS_CPP}
-  COMMAND ${CMAKE_COMMAND} -DOUT=${REPORT_ASSETS_CPP} "-DINPUTS=${REPORT_JS}"
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
-  DEPENDS ${REPORT_JS} ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
-  COMMENT "Embedding the Vega-Lite libraries into the report"
+  OUTPUT ${REPORT_CHARTS_JSON}
+  COMMAND ${MOUNTSCREEN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/compile_charts.mjs ${REPORT_CHARTS_JSON}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compile_charts.mjs ${CMAKE_CURRENT_SOURCE_DIR}/chart_specs.mjs
+          ${REPORT_VEGA_LITE}
+  COMMENT "Compiling the report's Vega-Lite charts to Vega"
   VERBATIM)
 
-add_library(mountscreen_report report.cpp report_page.cpp ${REPORT_ASSETS_CPP})
+# OUT.cpp defining the function FUNCTION of report_assets.hpp over the files INPUTS.
+function(report_embed out function comment)
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -DOUT=${out} "-DINPUTS=${ARGN}" -DFUNCTION=${function}
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
+    DEPENDS ${ARGN} ${CMAKE_CURRENT_SOURCE_DIR}/embed_assets.cmake
+    COMMENT "${comment}"
+    VERBATIM)
+endfunction()
+set(REPORT_ASSETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp)
+set(REPORT_CHARTS_CPP ${CMAKE_CURRENT_BINARY_DIR}/report_charts.cpp)
+report_embed(${REPORT_ASSETS_CPP} scripts "Embedding the Vega libraries into the report" ${REPORT_JS})
+report_embed(${REPORT_CHARTS_CPP} chart_templates "Embedding the compiled charts into the report" ${REPORT_CHARTS_JSON})
+
+add_library(mountscreen_report report.cpp report_page.cpp ${REPORT_ASSETS_CPP} ${REPORT_CHARTS_CPP})
 target_include_directories(mountscreen_report PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mountscreen_report
   PUBLIC mountscreen_screen

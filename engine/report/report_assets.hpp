@@ -1,5 +1,6 @@
-// The JavaScript libraries inlined into every report (generated at build time from
-// the pinned npm packages by embed_assets.cmake).
+// What is inlined into every report, generated at build time by embed_assets.cmake:
+// the JavaScript libraries from the pinned npm packages, and the charts compiled from
+// Vega-Lite to Vega (compile_charts.mjs).
 #pragma once
 
 #include <string_view>
@@ -14,7 +15,11 @@ struct Asset {
   [[nodiscard]] std::string_view text() const { return {data, size}; }
 };
 
-// In load order: vega, vega-lite, vega-embed.
+// In load order: vega, vega-embed.
 const std::vector<Asset>& scripts();
+
+// One asset: report_charts.json, {"histogram": VEGA_SPEC, "scatter": VEGA_SPEC} with
+// "@name@" placeholders (chart_specs.mjs), no '<' in it.
+const std::vector<Asset>& chart_templates();
 
 }  // namespace mountscreen::report

@@ -70,10 +70,12 @@ details{margin:4px 0}summary{cursor:pointer;color:#244a7a}
 )CSS";
 
 constexpr std::string_view kPageScript = R"JS(
-// The page script: builds the Vega-Lite specifications from the model. Bins, samples
-// and boundaries come from C++; this only lays them out.
+// The page script: instantiates the charts (Vega-Lite, compiled to Vega at build time:
+// chart_specs.mjs) with the model's values. Bins, samples and boundaries come from
+// C++; this only lays them out.
 (function () {
   const M = JSON.parse(document.getElementById('report-model').textContent);
+  const T = JSON.parse(document.getElementById('chart-templates').textContent);
   // Readiness, for people and tests: performance marks 'mountscreen:first-chart',
   // 'mountscreen:histograms' and 'mountscreen:all-charts' (ms since navigation start,
   // also in window.mountscreenReportTimes), body[data-ready] = '1' when every chart is
@@ -83,16 +85,47 @@ constexpr std::string_view kPageScript = R"JS(
   window.mountscreenReportTimes = times;
   window.mountscreenViews = views;
   const mark = (name) => { times[name.replace(/-/g, '_') + '_ms'] = performance.mark('mountscreen:' + name).startTime; };
+  // A template with its placeholders filled (chart_specs.mjs says how) and its named
+  // datasets given their rows. A missing value is an error, not an empty chart.
+  const exprKeys = new Set(['signal', 'expr', 'test', 'update']);
+  const value = (vals, name) => {
+    if (!(name in vals)) throw new Error('chart template: no value for @' + name + '@');
+    return vals[name];
+  };
+  const fill = (node, vals, key) => {
+    if (typeof node === 'string') {
+      const whole = /^@([a-z_]+)@$/.exec(node);
+      if (whole) return value(vals, whole[1]);
+      return node.replace(/@([a-z_]+)@/g, (_, n) => {
+        const v = String(value(vals, n));
+        return exprKeys.has(key) ? JSON.stringify(v).slice(1, -1) : v;  // inside a "..." literal
+      });
+    }
+    if (Array.isArray(node)) return node.map((x) => fill(x, vals, key));
+    if (node !== null && typeof node === 'object') {
+      const out = {};
+      for (const k of Object.keys(node)) out[k] = fill(node[k], vals, k);
+      return out;
+    }
+    return node;
+  };
+  const chart = (template, vals, datasets) => {
+    const spec = fill(template, vals, null);
+    for (const [name, rows] of Object.entries(datasets)) {
+      const d = spec.data.find((x) => x.name === name);
+      if (!d) throw new Error('chart template: no dataset ' + name);
+      d.values = rows;
+    }
+    return spec;
+  };
   const embed = (el, spec, renderer) =>
-    vegaEmbed(el, spec, {renderer, actions: {export: true, source: true, compiled: false, editor: false}}).then((r) => {
+    vegaEmbed(el, spec, {mode: 'vega', renderer, actions: {export: true, source: true, compiled: false, editor: false}}).then((r) => {
       views[el.id] = r.view;
       if (times.first_chart_ms === undefined) mark('first-chart');
     });
   const jobs = [];
   const B = M.bins;
   const maxAll = Math.max(1, ...B.all);
-  const domainX = [B.start, B.start + B.count * B.step];
-  const colours = {'all setups': '#a6cee3', included: '#2ca02c', excluded: '#d62728'};
   const fmt = (v) => (v === null ? 'undefined' : (Math.abs(v) >= 100 ? v.toFixed(1) : Number(v.toPrecision(4)).toString()));
 
   const hists = document.getElementById('histograms');
@@ -108,32 +141,14 @@ constexpr std::string_view kPageScript = R"JS(
     const lines = [];
     if (M.limit.value !== null) lines.push({value: M.limit.value, label: 'limit ' + fmt(M.limit.value), colour: '#000000', ypix: 10});
     if (s.switch_over !== null) lines.push({value: s.switch_over, label: 'switch-over ' + fmt(s.switch_over), colour: '#d4a000', ypix: 26});
-    const spec = {
-      $schema: 'https://vega.github.io/schema/vega-lite/v5.json',
-      width: M.rule_sets.length > 1 ? 490 : 900, height: 280,
-      title: {text: s.name, subtitle: `${M.metric} histogram: included ${s.included}, excluded ${s.excluded}; bins of ${B.step} over all ${M.rows} rows`},
-      layer: [
-        {data: {values: bars}, mark: {type: 'bar'},
-         encoding: {
-           x: {field: 'x0', type: 'quantitative', title: M.metric, scale: {domain: domainX, nice: false, zero: false}},
-           x2: {field: 'x1'},
-           y: {field: 'count', type: 'quantitative', title: 'setups', stack: null, scale: {domain: [0, maxAll], nice: true}},
-           y2: {datum: 0},
-           color: {field: 'series', type: 'nominal', title: null,
-                   scale: {domain: Object.keys(colours), range: Object.values(colours)}, legend: {orient: 'top-right'}},
-           tooltip: [{field: 'series'}, {field: 'from', format: '.4g'}, {field: 'to', format: '.4g'}, {field: 'count'}]}},
-        {data: {values: lines}, mark: {type: 'rule', strokeWidth: 2},
-         encoding: {x: {field: 'value', type: 'quantitative'}, color: {field: 'colour', type: 'nominal', scale: null},
-                    tooltip: [{field: 'label'}]}},
-        // The labels twice: a white halo, then the text, so they read over the bars.
-        ...[true, false].map((halo) => ({
-          data: {values: lines},
-          mark: Object.assign({type: 'text', align: 'left', dx: 4, fontWeight: 'bold'},
-                              halo ? {stroke: '#ffffff', strokeWidth: 4, strokeOpacity: 0.9} : {}),
-          encoding: {x: {field: 'value', type: 'quantitative'}, y: {field: 'ypix', type: 'quantitative', scale: null},
-                     text: {field: 'label'}, color: {field: 'colour', type: 'nominal', scale: null}}}))
-      ]
-    };
+    const spec = chart(T.histogram, {
+      width: M.rule_sets.length > 1 ? 490 : 900,
+      title: s.name,
+      subtitle: `${M.metric} histogram: included ${s.included}, excluded ${s.excluded}; bins of ${B.step} over all ${M.rows} rows`,
+      metric: M.metric,
+      x_domain: [B.start, B.start + B.count * B.step],
+      y_domain: [0, maxAll],
+    }, {bars, lines});
     const el = document.createElement('div');
     el.className = 'chart histogram';
     el.id = 'hist-' + si;
@@ -158,7 +173,36 @@ constexpr std::string_view kPageScript = R"JS(
   // enough) and over the fewest points. Positions are in data units, so the label
   // moves with its line when the chart is zoomed.
   const kW = 520, kH = 400;
-  const labelSpot = (b, others, dom, xs, ys) => {
+  // The sample's points in pixels, sorted into cells of 16 px, so that counting the
+  // points under a label box visits the cells it overlaps instead of every point (the
+  // count is the same; over all 20 000 points it was a tenth of the open time).
+  const kCell = 16, kNx = Math.ceil(kW / kCell), kNy = Math.ceil(kH / kCell);
+  const cellOf = (v, n) => Math.min(n - 1, Math.max(0, Math.floor(v / kCell)));
+  const pointGrid = (xs, ys, dom) => {
+    const sx = kW / ((dom.x[1] - dom.x[0]) || 1), sy = kH / ((dom.y[1] - dom.y[0]) || 1);
+    const n = xs.length, px = new Float64Array(n), py = new Float64Array(n), cell = new Int32Array(n);
+    const start = new Int32Array(kNx * kNy + 1);
+    for (let i = 0; i < n; i++) {
+      px[i] = (xs[i] - dom.x[0]) * sx, py[i] = (dom.y[1] - ys[i]) * sy;
+      // A point without coordinates never lies under a box; it goes nowhere.
+      cell[i] = xs[i] === null || ys[i] === null ? -1 : cellOf(px[i], kNx) + kNx * cellOf(py[i], kNy);
+      if (cell[i] >= 0) start[cell[i] + 1]++;
+    }
+    for (let c = 0; c < kNx * kNy; c++) start[c + 1] += start[c];
+    const gx = new Float64Array(start[kNx * kNy]), gy = new Float64Array(gx.length), next = start.slice(0, -1);
+    for (let i = 0; i < n; i++) if (cell[i] >= 0) gx[next[cell[i]]] = px[i], gy[next[cell[i]]++] = py[i];
+    return (c, halfW, halfH) => {  // points strictly inside the box of half sizes halfW, halfH at c
+      let covered = 0;
+      const cy1 = cellOf(c.y + halfH, kNy), cx0 = cellOf(c.x - halfW, kNx), cx1 = cellOf(c.x + halfW, kNx);
+      for (let cy = cellOf(c.y - halfH, kNy); cy <= cy1; cy++) {
+        for (let j = start[cy * kNx + cx0], e = start[cy * kNx + cx1 + 1]; j < e; j++) {
+          if (Math.abs(gx[j] - c.x) < halfW && Math.abs(gy[j] - c.y) < halfH) covered++;
+        }
+      }
+      return covered;
+    };
+  };
+  const labelSpot = (b, others, dom, under) => {
     const sx = kW / ((dom.x[1] - dom.x[0]) || 1), sy = kH / ((dom.y[1] - dom.y[0]) || 1);
     const px = (pt) => ({x: (pt.x - dom.x[0]) * sx, y: (dom.y[1] - pt.y) * sy});  // pixels, y down
     const dense = (lines) => {  // every 4 px along the lines
@@ -174,7 +218,6 @@ constexpr std::string_view kPageScript = R"JS(
       return out;
     };
     const own = dense([b]), near = dense(others);
-    const cloud = xs.map((x, i) => px({x, y: ys[i]}));
     const halfW = 3.6 * b.text.length + 4, halfH = 8;
     const gap = (pts, c, cap) => {
       let g = cap;
@@ -189,9 +232,7 @@ constexpr std::string_view kPageScript = R"JS(
       for (const [dx, dy] of around) {
         const c = {x: a.x + dx, y: a.y + dy};
         const inside = c.x - halfW >= 0 && c.x + halfW <= kW && c.y - halfH >= 0 && c.y + halfH <= kH;
-        let covered = 0;
-        for (const q of cloud) if (Math.abs(q.x - c.x) < halfW && Math.abs(q.y - c.y) < halfH) covered++;
-        const score = (inside ? 0 : -1000) + 10 * Math.min(gap(own, c, 2), 2) + gap(near, c, 30) - covered / 4;
+        const score = (inside ? 0 : -1000) + 10 * Math.min(gap(own, c, 2), 2) + gap(near, c, 30) - under(c, halfW, halfH) / 4;
         if (score > bestScore) bestScore = score, best = c;
       }
     }
@@ -215,7 +256,6 @@ constexpr std::string_view kPageScript = R"JS(
       el.id = 'scatter-' + k;
       el.dataset.boundaries = String(p.boundaries.length);
       scat.appendChild(el);
-      const id = k;
       // Built when its turn comes, after the histograms are drawn.
       later.push(() => {
         const xs = column(p.xs), ys = column(p.ys), v = column(p.v), inc = atob(p.inc);
@@ -225,50 +265,20 @@ constexpr std::string_view kPageScript = R"JS(
           b.points.forEach((pt) => bpts.push({x: pt.x, y: pt.y, key: b.label + ':' + pt.seg, requirement: b.text}));
         });
         // The axes' domains, rounded as Vega would ('nice'), fixed here so that the label
-        // placement sees the chart's own pixel mapping.
-        const nice = (d) => (d[0] === null ? undefined : vega.scale('linear')().domain(d).nice().domain());
+        // placement sees the chart's own pixel mapping. No domain: no point has both
+        // coordinates (report.cpp), and the plot is an empty unit square.
+        const nice = (d) => vega.scale('linear')().domain(d[0] === null ? [0, 1] : d).nice().domain();
         const dom = {x: nice(p.domain.x), y: nice(p.domain.y)};
-        const blabels = p.boundaries.map((b, bi) => labelSpot(b, p.boundaries.filter((o, oi) => oi !== bi), dom, xs, ys));
-        const layer = [
-          {data: {values: pts},
-           params: [{name: 'zoom' + id, select: 'interval', bind: 'scales'},
-                    {name: 'pick' + id, select: {type: 'point', fields: ['setup']}, bind: 'legend'}],
-           mark: {type: 'point', filled: true, opacity: 0.8},
-           encoding: {
-             x: {field: 'x', type: 'quantitative', title: p.x, scale: {domain: dom.x, nice: false, zero: false}},
-             y: {field: 'y', type: 'quantitative', title: p.y, scale: {domain: dom.y, nice: false, zero: false}},
-             color: {field: 'v', type: 'quantitative', title: M.metric,
-                     scale: {scheme: 'viridis', domain: p.v_domain, clamp: true}, legend: {gradientLength: 260}},
-             shape: {field: 'setup', type: 'nominal', title: null,
-                     scale: {domain: ['included', 'excluded'], range: ['circle', 'cross']}},
-             size: {condition: {test: "datum.setup === 'excluded'", value: 22}, value: 12},
-             opacity: {condition: {param: 'pick' + id, value: 0.8}, value: 0.04},
-             tooltip: [{field: 'x', title: p.x, format: '.5~g'}, {field: 'y', title: p.y, format: '.5~g'},
-                       {field: 'v', title: M.metric, format: '.5~g'}, {field: 'setup'}]}}];
-        if (bpts.length) {
-          layer.push({data: {values: bpts}, mark: {type: 'line', color: '#e4002b', strokeWidth: 2.5, clip: true},
-                      encoding: {x: {field: 'x', type: 'quantitative'}, y: {field: 'y', type: 'quantitative'},
-                                 detail: {field: 'key'}, order: {field: 'x'}, tooltip: [{field: 'requirement'}]}});
-          // The label twice: a white halo, then the text, so it reads over the points.
-          for (const halo of [true, false]) {
-            layer.push({data: {values: blabels},
-                        mark: Object.assign({type: 'text', color: '#e4002b', fontWeight: 'bold', baseline: 'middle', clip: true},
-                                            halo ? {stroke: '#ffffff', strokeWidth: 4, strokeOpacity: 0.9} : {}),
-                        encoding: {x: {field: 'x', type: 'quantitative'}, y: {field: 'y', type: 'quantitative'}, text: {field: 'text'}}});
-          }
-        }
-        const spec = {
-          $schema: 'https://vega.github.io/schema/vega-lite/v5.json',
-          width: kW, height: kH,
-          title: {text: `${s.name}: ${p.y} against ${p.x}`,
-                  subtitle: [...note, 'circles included, crosses excluded (click the legend to show one);',
-                             (p.boundaries.length ? 'red: requirement boundary' : 'no requirement reads only these two columns: no boundary drawn') +
-                             '; drag to pan, wheel to zoom']},
-          layer,
-          // No per-point aria description: the canvas renderer does not use it, and
-          // formatting it for 20 000 points costs more than drawing them.
-          config: {aria: false}
-        };
+        const under = p.boundaries.length ? pointGrid(xs, ys, dom) : null;
+        const labels = p.boundaries.map((b, bi) => labelSpot(b, p.boundaries.filter((o, oi) => oi !== bi), dom, under));
+        const spec = chart(T.scatter, {
+          title: `${s.name}: ${p.y} against ${p.x}`,
+          subtitle: [...note, 'circles included, crosses excluded (click the legend to show one);',
+                     (p.boundaries.length ? 'red: requirement boundary' : 'no requirement reads only these two columns: no boundary drawn') +
+                     '; drag to pan, wheel to zoom'],
+          x: p.x, y: p.y, metric: M.metric,
+          x_domain: dom.x, y_domain: dom.y, v_domain: p.v_domain,
+        }, {points: pts, boundaries: bpts, labels});
         el.dataset.points = String(pts.length);
         return embed(el, spec, 'canvas');
       });
@@ -412,6 +422,10 @@ std::string render_page(const PageInput& in) {
   }
 
   h += "<script type=\"application/json\" id=\"report-model\">" + script_safe(in.model) + "</script>\n";
+  // The charts, compiled from Vega-Lite at build time; no '<' in them (compile_charts.mjs).
+  h += "<script type=\"application/json\" id=\"chart-templates\">";
+  h += chart_templates().front().text();
+  h += "</script>\n";
   for (const auto& a : scripts()) {
     h += fmt::format("<script>/* {} */\n", a.name);
     h += a.text();

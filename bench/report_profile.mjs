@@ -1,0 +1,147 @@
+#!/usr/bin/env node
+// Where a report's open time goes: opens REPORT.html once in headless Chromium (as
+// bench/report_open.mjs does: fresh browser and profile, network off) with a Chromium
+// trace running (timeline, V8 compile and GC events, the V8 sampling profiler), and
+// prints for the renderer's main thread, from navigation start to the page's
+// 'mountscreen:all-charts' mark:
+//   - the self time of each trace event kind (HTML parsing, script compile, JS
+//     execution, layout, paint, GC, ...), i.e. each event's time minus its children's;
+//   - the JS profiler's self time by script (the inlined vega, vega-lite, vega-embed
+//     and the page script, told apart by their line ranges in the file) and by
+//     function, the top ones.
+// usage: node bench/report_profile.mjs [--top N] [--trace OUT.json] REPORT.html
+import {createRequire} from 'node:module';
+import fs from 'node:fs';
+import os from 'node:os';
+import path from 'node:path';
+import {fileURLToPath, pathToFileURL} from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const require = createRequire(path.join(here, '../engine/report/web/package.json'));
+const {chromium} = require('playwright-core');
+
+const args = process.argv.slice(2);
+const opt = (k, d) => { const i = args.indexOf(k); return i >= 0 ? args.splice(i, 2)[1] : d; };
+const top = Number(opt('--top', 25));
+const traceOut = opt('--trace', path.join(os.tmpdir(), 'mountscreen-report-trace.json'));
+const file = args[0];
+if (!file) {
+  console.error('usage: node bench/report_profile.mjs [--top N] [--trace OUT.json] REPORT.html');
+  process.exit(2);
+}
+
+// The line ranges of the inline scripts, to attribute profiler samples to a library
+// (each starts with the "/* NAME */" comment report_page.cpp writes).
+const html = fs.readFileSync(file, 'utf8');
+const scripts = [];
+{
+  const re = /<script([^>]*)>(\/\* ([^*]+) \*\/)?/g;
+  let m;
+  while ((m = re.exec(html))) {
+    const line = html.slice(0, m.index).split('\n').length - 1;  // 0-based, as V8 counts
+    scripts.push({line, name: m[3] ?? (m[1].includes('json') ? 'model (JSON)' : 'page script')});
+  }
+}
+const scriptOf = (line) => {
+  let s = null;
+  for (const c of scripts) if (c.line <= line) s = c;
+  return s ? s.name : '?';
+};
+
+const browser = await chromium.launch({
+  executablePath: process.env.MOUNTSCREEN_CHROMIUM ?? '/usr/bin/chromium',
+  args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
+         '--disable-component-update', '--disable-sync', '--no-first-run'],
+});
+let times;
+try {
+  const context = await browser.newContext({offline: true, viewport: {width: 1280, height: 900}});
+  const page = await context.newPage();
+  await browser.startTracing(page, {
+    path: traceOut,
+    categories: ['devtools.timeline', 'disabled-by-default-devtools.timeline', 'v8', 'v8.execute',
+                 'disabled-by-default-v8.compile', 'disabled-by-default-v8.gc', 'disabled-by-default-v8.cpu_profiler',
+                 'blink', 'blink.user_timing', 'loading', 'toplevel'],
+  });
+  await page.goto(pathToFileURL(file).href);
+  await page.waitForFunction(() => document.body.dataset.ready, null, {timeout: 60000});
+  times = await page.evaluate(() => window.mountscreenReportTimes);
+  await browser.stopTracing();
+} finally {
+  await browser.close();
+}
+
+const events = JSON.parse(fs.readFileSync(traceOut, 'utf8')).traceEvents;
+// The renderer main thread that ran the report: the CrRendererMain with the mark.
+const names = new Map();
+for (const e of events) if (e.ph === 'M' && e.name === 'thread_name') names.set(`${e.pid}:${e.tid}`, e.args.name);
+const markEv = events.find((e) => e.name === 'mountscreen:all-charts' && e.ph !== 'M');
+const nav = events.filter((e) => e.name === 'navigationStart' && (!markEv || e.pid === markEv.pid))
+  .sort((a, b) => a.ts - b.ts).pop();
+if (!markEv || !nav) throw new Error('no mountscreen:all-charts mark or navigationStart in the trace');
+const pid = markEv.pid;
+const tid = [...names].find(([k, v]) => v === 'CrRendererMain' && k.startsWith(pid + ':'))[0].split(':')[1];
+const t0 = nav.ts, t1 = markEv.ts;
+const main = events.filter((e) => String(e.tid) === tid && e.pid === pid && (e.ph === 'X' || e.ph === 'B' || e.ph === 'E'));
+
+// Self time per event name: complete events nested by time on one thread.
+const spans = [];
+const open = [];
+for (const e of main.sort((a, b) => a.ts - b.ts || (b.dur ?? 0) - (a.dur ?? 0))) {
+  if (e.ph === 'X') spans.push({name: e.name, ts: e.ts, end: e.ts + (e.dur ?? 0)});
+  else if (e.ph === 'B') open.push({name: e.name, ts: e.ts});
+  else if (e.ph === 'E') { const b = open.pop(); if (b) spans.push({name: b.name, ts: b.ts, end: e.ts}); }
+}
+spans.sort((a, b) => a.ts - b.ts || b.end - a.end);
+const self = new Map();
+const stack = [];
+const clip = (s) => Math.max(0, Math.min(s.end, t1) - Math.max(s.ts, t0));
+for (const s of spans) {
+  while (stack.length && stack[stack.length - 1].end <= s.ts) stack.pop();
+  const parent = stack[stack.length - 1];
+  const d = clip(s);
+  self.set(s.name, (self.get(s.name) ?? 0) + d);
+  if (parent) self.set(parent.name, (self.get(parent.name) ?? 0) - d);
+  stack.push(s);
+}
+const busy = [...self.values()].reduce((a, b) => a + b, 0);
+
+// The sampling profiler: self time by script and by function.
+const nodes = new Map();
+const samples = [];
+for (const e of events) {
+  if (e.pid !== pid || e.name !== 'ProfileChunk') continue;
+  const c = e.args.data.cpuProfile ?? {};
+  for (const n of c.nodes ?? []) nodes.set(n.id, n);
+  let t = samples.length ? samples[samples.length - 1].ts : null;
+  const deltas = e.args.data.timeDeltas ?? [];
+  (c.samples ?? []).forEach((id, i) => {
+    t = (t ?? 0) + deltas[i];
+    samples.push({id, ts: t});
+  });
+}
+const profStart = events.find((e) => e.pid === pid && e.name === 'Profile')?.args.data.startTime ?? 0;
+const byScript = new Map(), byFn = new Map();
+let total = 0;
+for (let i = 0; i + 1 < samples.length; i++) {
+  const ts = profStart + samples[i].ts;
+  if (ts < t0 || ts > t1) continue;
+  const dt = samples[i + 1].ts - samples[i].ts;
+  const f = nodes.get(samples[i].id)?.callFrame ?? {functionName: '?'};
+  const where = f.url ? (f.url.endsWith('.html') ? scriptOf(f.lineNumber) : path.basename(f.url)) : f.functionName;
+  byScript.set(where, (byScript.get(where) ?? 0) + dt);
+  const key = `${f.functionName || '(anonymous)'} [${where}:${f.lineNumber}:${f.columnNumber}]`;
+  byFn.set(key, (byFn.get(key) ?? 0) + dt);
+  total += dt;
+}
+
+const ms = (us) => (us / 1000).toFixed(0).padStart(6) + ' ms';
+const pct = (v, of) => (100 * v / of).toFixed(1).padStart(5) + ' %';
+console.log(`${path.basename(file)}: ${(fs.statSync(file).size / 1e6).toFixed(2)} MB; marks ${JSON.stringify(times)}`);
+console.log(`navigation start → all-charts: ${ms(t1 - t0)}, main thread busy ${ms(busy)} (trace: ${traceOut})`);
+console.log('\nmain thread self time by trace event:');
+for (const [k, v] of [...self].sort((a, b) => b[1] - a[1]).slice(0, top)) console.log(`${ms(v)} ${pct(v, busy)}  ${k}`);
+console.log('\nJS profiler self time by script ((program) = native work outside JS, (idle) = waiting):');
+for (const [k, v] of [...byScript].sort((a, b) => b[1] - a[1])) console.log(`${ms(v)} ${pct(v, total)}  ${k}`);
+console.log('\nby function:');
+for (const [k, v] of [...byFn].sort((a, b) => b[1] - a[1]).slice(0, top)) console.log(`${ms(v)} ${pct(v, total)}  ${k}`);

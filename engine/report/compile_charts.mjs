@@ -1,0 +1,55 @@
+#!/usr/bin/env node
+// Build step (engine/report/CMakeLists.txt): compiles the report's Vega-Lite chart
+// templates (chart_specs.mjs) to Vega with the pinned vega-lite of web/node_modules and
+// writes them as one JSON object {histogram, scatter} that the library embeds and the
+// page instantiates. Compiling here instead of in the browser spares every report the
+// parse of vega-lite.min.js and a compile per chart (docs/report.md, "Size and speed").
+// Fails on any Vega-Lite warning, and when a placeholder of chart_specs.mjs did not
+// survive the compile, so a template change cannot silently drop a value.
+// usage: node compile_charts.mjs OUT.json
+import {createRequire} from 'node:module';
+import fs from 'node:fs';
+import path from 'node:path';
+import {fileURLToPath} from 'node:url';
+import * as specs from './chart_specs.mjs';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const require = createRequire(path.join(here, 'web/package.json'));
+const vl = require('vega-lite');
+const out = process.argv[2];
+if (!out) {
+  console.error('usage: node compile_charts.mjs OUT.json');
+  process.exit(2);
+}
+
+const placeholders = (value) => new Set(JSON.stringify(value).match(/@[a-z_]+@/g) ?? []);
+const problems = [];
+const compiled = {};
+for (const [name, spec] of Object.entries(specs)) {
+  // Vega-Lite takes no placeholder for the width: compile a number, then put it back.
+  const source = structuredClone(spec);
+  const widthPlaceholder = source.width === '@width@';
+  if (widthPlaceholder) source.width = 900;
+  const logger = {
+    level() { return this; },
+    info() {}, debug() {},
+    warn: (...m) => problems.push(`${name}: vega-lite warning: ${m.join(' ')}`),
+    error: (...m) => problems.push(`${name}: vega-lite error: ${m.join(' ')}`),
+  };
+  const vg = vl.compile(source, {logger}).spec;
+  if (widthPlaceholder) {
+    if (vg.width !== 900) problems.push(`${name}: the compiled width is ${vg.width}, not the top-level number`);
+    vg.width = '@width@';
+  }
+  const want = placeholders(spec), got = placeholders(vg);
+  for (const p of want) if (!got.has(p)) problems.push(`${name}: placeholder ${p} lost in the compile`);
+  compiled[name] = vg;
+}
+if (problems.length) {
+  console.error(problems.join('\n'));
+  process.exit(1);
+}
+// Embedded in a <script> element: no "</script" or "<!--" may appear in it.
+const text = JSON.stringify(compiled).replace(/</g, '\\u003c');
+fs.writeFileSync(out + '.tmp', text);
+fs.renameSync(out + '.tmp', out);
