@@ -6,9 +6,10 @@
 // 'mountscreen:all-charts' mark:
 //   - the self time of each trace event kind (HTML parsing, script compile, JS
 //     execution, layout, paint, GC, ...), i.e. each event's time minus its children's;
-//   - the JS profiler's self time by script (the inlined vega, vega-lite, vega-embed
-//     and the page script, told apart by their line ranges in the file) and by
-//     function, the top ones.
+//   - the JS profiler's self time by script (the inlined vega, vega-embed and the
+//     page script, told apart by their line ranges in the file), by package of the
+//     vega bundle (vega-scenegraph, vega-encode, d3-..., through the bundle's source
+//     map in engine/report/web/node_modules) and by function, the top ones.
 // usage: node bench/report_profile.mjs [--top N] [--trace OUT.json] REPORT.html
 import {createRequire} from 'node:module';
 import fs from 'node:fs';
@@ -45,7 +46,44 @@ const scripts = [];
 const scriptOf = (line) => {
   let s = null;
   for (const c of scripts) if (c.line <= line) s = c;
-  return s ? s.name : '?';
+  return s ?? {name: '?', line: 0};
+};
+
+// The source maps of the minified bundles: generated column (of their one long line)
+// to the original file, decoded from the base64 VLQ mappings.
+const web = path.join(here, '../engine/report/web/node_modules');
+const sourceMaps = {};
+for (const [name, file] of [['vega.min.js', 'vega/build/vega.min.js.map'], ['vega-embed.min.js', 'vega-embed/build/vega-embed.min.js.map']]) {
+  try {
+    const map = JSON.parse(fs.readFileSync(path.join(web, file), 'utf8'));
+    const digits = 'ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/';
+    const cols = [], srcs = [];
+    let col = 0, src = 0;
+    for (const seg of map.mappings.split(';')[0].split(',')) {
+      const v = [];
+      let shift = 0, acc = 0;
+      for (const ch of seg) {
+        const d = digits.indexOf(ch);
+        acc += (d & 31) << shift;
+        if (d & 32) shift += 5;
+        else v.push(acc & 1 ? -(acc >> 1) : acc >> 1), acc = 0, shift = 0;
+      }
+      col += v[0];
+      if (v.length > 1) src += v[1];
+      cols.push(col), srcs.push(src);
+    }
+    sourceMaps[name] = {cols, srcs, sources: map.sources};
+  } catch { /* no map: by script only */ }
+}
+// The package of an original path such as ../../vega-scenegraph/build/x.js or
+// ../../../node_modules/d3-format/src/locale.js.
+const packageOf = (script, col) => {
+  const m = sourceMaps[script];
+  if (!m) return script;
+  let lo = 0, hi = m.cols.length - 1;
+  while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (m.cols[mid] <= col) lo = mid; else hi = mid - 1; }
+  const parts = m.sources[m.srcs[lo]].split('/').filter((p) => p !== '..' && p !== 'node_modules');
+  return parts[0].startsWith('@') ? parts[0] + '/' + parts[1] : parts[0];
 };
 
 const browser = await chromium.launch({
@@ -121,15 +159,20 @@ for (const e of events) {
   });
 }
 const profStart = events.find((e) => e.pid === pid && e.name === 'Profile')?.args.data.startTime ?? 0;
-const byScript = new Map(), byFn = new Map();
+const byScript = new Map(), byPackage = new Map(), byFn = new Map();
 let total = 0;
 for (let i = 0; i + 1 < samples.length; i++) {
   const ts = profStart + samples[i].ts;
   if (ts < t0 || ts > t1) continue;
   const dt = samples[i + 1].ts - samples[i].ts;
   const f = nodes.get(samples[i].id)?.callFrame ?? {functionName: '?'};
-  const where = f.url ? (f.url.endsWith('.html') ? scriptOf(f.lineNumber) : path.basename(f.url)) : f.functionName;
+  const script = f.url && f.url.endsWith('.html') ? scriptOf(f.lineNumber) : null;
+  const where = script ? script.name : f.url ? path.basename(f.url) : f.functionName;
   byScript.set(where, (byScript.get(where) ?? 0) + dt);
+  if (script && sourceMaps[where] && f.lineNumber === script.line + 1) {
+    const pkg = packageOf(where, f.columnNumber);
+    byPackage.set(pkg, (byPackage.get(pkg) ?? 0) + dt);
+  }
   const key = `${f.functionName || '(anonymous)'} [${where}:${f.lineNumber}:${f.columnNumber}]`;
   byFn.set(key, (byFn.get(key) ?? 0) + dt);
   total += dt;
@@ -143,5 +186,7 @@ console.log('\nmain thread self time by trace event:');
 for (const [k, v] of [...self].sort((a, b) => b[1] - a[1]).slice(0, top)) console.log(`${ms(v)} ${pct(v, busy)}  ${k}`);
 console.log('\nJS profiler self time by script ((program) = native work outside JS, (idle) = waiting):');
 for (const [k, v] of [...byScript].sort((a, b) => b[1] - a[1])) console.log(`${ms(v)} ${pct(v, total)}  ${k}`);
+console.log('\nthe bundles\' self time by original package (source maps):');
+for (const [k, v] of [...byPackage].sort((a, b) => b[1] - a[1]).slice(0, top)) console.log(`${ms(v)} ${pct(v, total)}  ${k}`);
 console.log('\nby function:');
 for (const [k, v] of [...byFn].sort((a, b) => b[1] - a[1]).slice(0, top)) console.log(`${ms(v)} ${pct(v, total)}  ${k}`);

@@ -47,9 +47,22 @@ function(report_embed out function comment)
     COMMENT "${comment}"
     VERBATIM)
 endfunction()
+# The libraries as ASCII (ascii_scripts.mjs says why).
+set(REPORT_JS_ASCII)
+foreach(js IN LISTS REPORT_JS)
+  get_filename_component(name ${js} NAME)
+  list(APPEND REPORT_JS_ASCII ${CMAKE_CURRENT_BINARY_DIR}/ascii/${name})
+endforeach()
+add_custom_command(
+  OUTPUT ${REPORT_JS_ASCII}
+  COMMAND ${MOUNTSCREEN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/ascii_scripts.mjs ${CMAKE_CURRENT_BINARY_DIR}/ascii ${REPORT_JS}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ascii_scripts.mjs ${REPORT_JS}
+  COMMENT "Escaping the non-ASCII characters of the Vega libraries"
+  VERBATIM)
+
 set(REPORT_ASSETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp)
 set(REPORT_CHARTS_CPP ${CMAKE_CURRENT_BINARY_DIR}/report_charts.cpp)
-report_embed(${REPORT_ASSETS_CPP} scripts "Embedding the Vega libraries into the report" ${REPORT_JS})
+report_embed(${REPORT_ASSETS_CPP} scripts "Embedding the Vega libraries into the report" ${REPORT_JS_ASCII})
 report_embed(${REPORT_CHARTS_CPP} chart_templates "Embedding the compiled charts into the report" ${REPORT_CHARTS_JSON})
 
 add_library(mountscreen_report report.cpp report_page.cpp ${REPORT_ASSETS_CPP} ${REPORT_CHARTS_CPP})

@@ -49,7 +49,8 @@ if (problems.length) {
   console.error(problems.join('\n'));
   process.exit(1);
 }
-// Embedded in a <script> element: no "</script" or "<!--" may appear in it.
-const text = JSON.stringify(compiled).replace(/</g, '\\u003c');
+// Embedded in a <script> element: no "</script" or "<!--" may appear in it; and ASCII
+// only, as the libraries (ascii_scripts.mjs says why).
+const text = JSON.stringify(compiled).replace(/[<\u0080-\uffff]/g, (c) => '\\u' + c.charCodeAt(0).toString(16).padStart(4, '0'));
 fs.writeFileSync(out + '.tmp', text);
 fs.renameSync(out + '.tmp', out);

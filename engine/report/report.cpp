@@ -559,7 +559,9 @@ std::string render_html(const screen::ScreenRun& run, const std::vector<const ex
   }
 
   PageInput page;
-  page.model = model.dump();
+  // ASCII only (\u escapes): one character beyond Latin-1 would make Chromium hold the
+  // page's text as two-byte strings, which parse slower (ascii_scripts.mjs).
+  page.model = model.dump(-1, ' ', true);
   page.run = &run;
   page.sets = &sets;
   page.metadata = data.metadata();
