@@ -10,7 +10,8 @@
 //     page script, told apart by their line ranges in the file), by package of the
 //     vega bundle (vega-scenegraph, vega-encode, d3-..., through the bundle's source
 //     map in engine/report/web/node_modules) and by function, the top ones.
-// usage: node bench/report_profile.mjs [--top N] [--trace OUT.json] REPORT.html
+// usage: node bench/report_profile.mjs [--top N] [--trace OUT.json] [--from MARK] [--to MARK] REPORT.html
+//   MOUNTSCREEN_CHROMIUM_ARGS='--flag ...' adds Chromium flags.
 import {createRequire} from 'node:module';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -24,6 +25,9 @@ const {chromium} = require('playwright-core');
 const args = process.argv.slice(2);
 const opt = (k, d) => { const i = args.indexOf(k); return i >= 0 ? args.splice(i, 2)[1] : d; };
 const top = Number(opt('--top', 25));
+// A window between two performance marks of the page (default: navigation start to
+// mountscreen:all-charts), e.g. --from mountscreen:histograms.
+const fromMark = opt('--from', null), toMark = opt('--to', 'mountscreen:all-charts');
 const traceOut = opt('--trace', path.join(os.tmpdir(), 'mountscreen-report-trace.json'));
 const file = args[0];
 if (!file) {
@@ -57,8 +61,8 @@ for (const [name, file] of [['vega.min.js', 'vega/build/vega.min.js.map'], ['veg
   try {
     const map = JSON.parse(fs.readFileSync(path.join(web, file), 'utf8'));
     const digits = 'ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/';
-    const cols = [], srcs = [];
-    let col = 0, src = 0;
+    const cols = [], srcs = [], lines = [];
+    let col = 0, src = 0, line = 0;
     for (const seg of map.mappings.split(';')[0].split(',')) {
       const v = [];
       let shift = 0, acc = 0;
@@ -69,27 +73,29 @@ for (const [name, file] of [['vega.min.js', 'vega/build/vega.min.js.map'], ['veg
         else v.push(acc & 1 ? -(acc >> 1) : acc >> 1), acc = 0, shift = 0;
       }
       col += v[0];
-      if (v.length > 1) src += v[1];
-      cols.push(col), srcs.push(src);
+      if (v.length > 1) src += v[1], line += v[2];
+      cols.push(col), srcs.push(src), lines.push(line);
     }
-    sourceMaps[name] = {cols, srcs, sources: map.sources};
+    sourceMaps[name] = {cols, srcs, lines, sources: map.sources};
   } catch { /* no map: by script only */ }
 }
-// The package of an original path such as ../../vega-scenegraph/build/x.js or
+// The original place of a column of a bundle: {pkg, at: 'file.js:line'}, the package
+// from a path such as ../../vega-scenegraph/build/x.js or
 // ../../../node_modules/d3-format/src/locale.js.
-const packageOf = (script, col) => {
+const original = (script, col) => {
   const m = sourceMaps[script];
-  if (!m) return script;
   let lo = 0, hi = m.cols.length - 1;
   while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (m.cols[mid] <= col) lo = mid; else hi = mid - 1; }
   const parts = m.sources[m.srcs[lo]].split('/').filter((p) => p !== '..' && p !== 'node_modules');
-  return parts[0].startsWith('@') ? parts[0] + '/' + parts[1] : parts[0];
+  const pkg = parts[0].startsWith('@') ? parts[0] + '/' + parts[1] : parts[0];
+  return {pkg, at: `${parts[parts.length - 1]}:${m.lines[lo] + 1}`};
 };
 
 const browser = await chromium.launch({
   executablePath: process.env.MOUNTSCREEN_CHROMIUM ?? '/usr/bin/chromium',
   args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
-         '--disable-component-update', '--disable-sync', '--no-first-run'],
+         '--disable-component-update', '--disable-sync', '--no-first-run',
+         ...(process.env.MOUNTSCREEN_CHROMIUM_ARGS ?? '').split(' ').filter(Boolean)],
 });
 let times;
 try {
@@ -113,13 +119,15 @@ const events = JSON.parse(fs.readFileSync(traceOut, 'utf8')).traceEvents;
 // The renderer main thread that ran the report: the CrRendererMain with the mark.
 const names = new Map();
 for (const e of events) if (e.ph === 'M' && e.name === 'thread_name') names.set(`${e.pid}:${e.tid}`, e.args.name);
-const markEv = events.find((e) => e.name === 'mountscreen:all-charts' && e.ph !== 'M');
+const markEv = events.find((e) => e.name === toMark && e.ph !== 'M');
 const nav = events.filter((e) => e.name === 'navigationStart' && (!markEv || e.pid === markEv.pid))
   .sort((a, b) => a.ts - b.ts).pop();
-if (!markEv || !nav) throw new Error('no mountscreen:all-charts mark or navigationStart in the trace');
+if (!markEv || !nav) throw new Error(`no ${toMark} mark or navigationStart in the trace`);
 const pid = markEv.pid;
 const tid = [...names].find(([k, v]) => v === 'CrRendererMain' && k.startsWith(pid + ':'))[0].split(':')[1];
-const t0 = nav.ts, t1 = markEv.ts;
+const fromEv = fromMark && events.find((e) => e.name === fromMark && e.ph !== 'M' && e.pid === markEv.pid);
+if (fromMark && !fromEv) throw new Error(`no mark ${fromMark} in the trace`);
+const t0 = fromEv ? fromEv.ts : nav.ts, t1 = markEv.ts;
 const main = events.filter((e) => String(e.tid) === tid && e.pid === pid && (e.ph === 'X' || e.ph === 'B' || e.ph === 'E'));
 
 // Self time per event name: complete events nested by time on one thread.
@@ -169,11 +177,12 @@ for (let i = 0; i + 1 < samples.length; i++) {
   const script = f.url && f.url.endsWith('.html') ? scriptOf(f.lineNumber) : null;
   const where = script ? script.name : f.url ? path.basename(f.url) : f.functionName;
   byScript.set(where, (byScript.get(where) ?? 0) + dt);
+  let key = `${f.functionName || '(anonymous)'} [${where}:${f.lineNumber}:${f.columnNumber}]`;
   if (script && sourceMaps[where] && f.lineNumber === script.line + 1) {
-    const pkg = packageOf(where, f.columnNumber);
-    byPackage.set(pkg, (byPackage.get(pkg) ?? 0) + dt);
+    const o = original(where, f.columnNumber);
+    byPackage.set(o.pkg, (byPackage.get(o.pkg) ?? 0) + dt);
+    key = `${f.functionName || '(anonymous)'} [${o.pkg} ${o.at}]`;
   }
-  const key = `${f.functionName || '(anonymous)'} [${where}:${f.lineNumber}:${f.columnNumber}]`;
   byFn.set(key, (byFn.get(key) ?? 0) + dt);
   total += dt;
 }
@@ -181,7 +190,22 @@ for (let i = 0; i + 1 < samples.length; i++) {
 const ms = (us) => (us / 1000).toFixed(0).padStart(6) + ' ms';
 const pct = (v, of) => (100 * v / of).toFixed(1).padStart(5) + ' %';
 console.log(`${path.basename(file)}: ${(fs.statSync(file).size / 1e6).toFixed(2)} MB; marks ${JSON.stringify(times)}`);
-console.log(`navigation start → all-charts: ${ms(t1 - t0)}, main thread busy ${ms(busy)} (trace: ${traceOut})`);
+console.log(`${fromMark ?? 'navigation start'} → ${toMark}: ${ms(t1 - t0)}, main thread busy ${ms(busy)} (trace: ${traceOut})`);
+// The other processes' threads, which share the cores with the page on a small machine.
+{
+  const pname = new Map();
+  for (const e of events) if (e.ph === 'M' && e.name === 'process_name') pname.set(e.pid, e.args.name);
+  const busyOf = new Map();
+  for (const e of events) {
+    if (e.ph !== 'X' || e.ts < t0 || e.ts > t1) continue;
+    const k = `${pname.get(e.pid) ?? e.pid} / ${names.get(`${e.pid}:${e.tid}`) ?? e.tid}`;
+    const b = busyOf.get(k) ?? {end: -1, cpu: 0};
+    if (e.ts >= b.end) b.cpu += e.tdur ?? e.dur ?? 0, b.end = e.ts + (e.dur ?? 0);  // top-level events only
+    busyOf.set(k, b);
+  }
+  console.log('\nthread time of the top-level events per thread, all processes:');
+  for (const [k, v] of [...busyOf].sort((a, b) => b[1].cpu - a[1].cpu).slice(0, 8)) console.log(`${ms(v.cpu)}  ${k}`);
+}
 console.log('\nmain thread self time by trace event:');
 for (const [k, v] of [...self].sort((a, b) => b[1] - a[1]).slice(0, top)) console.log(`${ms(v)} ${pct(v, busy)}  ${k}`);
 console.log('\nJS profiler self time by script ((program) = native work outside JS, (idle) = waiting):');

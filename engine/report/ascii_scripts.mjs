@@ -1,12 +1,13 @@
 #!/usr/bin/env node
 // Build step (engine/report/CMakeLists.txt): copies the JavaScript libraries the report
 // inlines with every non-ASCII character written as a \uXXXX escape. A handful of such
-// characters ("…", "−", "≥" in vega's formatters) made Chromium hold the whole inlined
-// source as two-byte text, and parsing it that way cost about 0.3 s of each open
-// (docs/report.md, "Size and speed"). In these bundles they all sit in string and
-// template literals, where the escape is the same character; the copy is checked to
-// still parse, and a character anywhere else (an identifier, a regular expression)
-// stops the build rather than change what the code means.
+// characters ("…", "−", "≥" in vega's formatters) put Chromium on its slower path for
+// text beyond Latin-1 (the page decoded and the script parsed as two-byte text); as
+// ASCII, the first chart is drawn about 0.1 s sooner (docs/benchmarks.md, report
+// section). In these bundles they all sit in string and template literals, where the
+// escape is the same character; a character anywhere else (an identifier, a regular
+// expression) stops the build rather than change what the code means, and the copy
+// is checked to still parse.
 // usage: node ascii_scripts.mjs OUT_DIR IN.js...
 import fs from 'node:fs';
 import path from 'node:path';

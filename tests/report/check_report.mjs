@@ -8,6 +8,9 @@
 //     switch-over; scatterplots as an inked canvas with min(n_valid, budget) points
 //     (when all are shown, as many included and excluded as the JSON says) and their
 //     boundary lines;
+//   - the charts' templates filled in: no Vega-Lite in the page (compiled at build
+//     time), no unfilled placeholder in any text drawn, the metric as the histogram's
+//     axis title and the scatterplot's legend title, point tooltips keyed by column;
 //   - every number of the summary and requirement tables equal to `--format json`;
 //   - a full-page screenshot saved beside the report, and the size and open time printed.
 // usage: node check_report.mjs --screen EXE --out DIR --name NAME [--max-open-ms MS]
@@ -111,6 +114,30 @@ try {
                 boundaries: Number(el.dataset.boundaries), boundary_points: items(el.id, 'line').length};
       }),
       menus: document.querySelectorAll('.vega-embed .vega-actions').length,
+      // Every text Vega drew (titles, axis and legend titles, labels) by role, and the
+      // tooltip of a scatterplot's first point: the charts are templates filled in by
+      // the page, so a value it failed to fill would show here.
+      texts: Object.fromEntries([...document.querySelectorAll('.chart')].map((el) => {
+        const out = [];
+        const walk = (node) => {
+          if (node.marktype === 'text') {
+            for (const it of node.items) out.push({role: node.role, text: [].concat(it.text ?? '').join(' ')});
+          }
+          for (const it of node.items ?? []) for (const m of it.items ?? []) walk(m);
+        };
+        walk(window.mountscreenViews[el.id].scenegraph().root);
+        return [el.id, out];
+      })),
+      tooltips: Object.fromEntries([...document.querySelectorAll('.chart.scatter')].map((el) => {
+        let tip = null;
+        const walk = (node) => {
+          if (node.marktype === 'symbol' && node.role === 'mark' && node.items.length && !tip) tip = node.items[0].tooltip;
+          for (const it of node.items ?? []) for (const m of it.items ?? []) walk(m);
+        };
+        walk(window.mountscreenViews[el.id].scenegraph().root);
+        return [el.id, tip];
+      })),
+      vega_lite_in_page: typeof window.vegaLite !== 'undefined',
     };
   });
   // Expected values from the JSON report (--format json), not from the page.
@@ -148,6 +175,26 @@ try {
     if (s.boundaries > 0 && s.boundary_points < 2 * s.boundaries) fail(`${s.id}: ${s.boundary_points} boundary points drawn`);
   }
   if (charts.menus !== charts.hist.length + charts.scatter.length) fail(`${charts.menus} export menus`);
+  // The charts are compiled from Vega-Lite at build time: the page carries no Vega-Lite,
+  // and every placeholder of the templates is filled in.
+  if (charts.vega_lite_in_page || /vega-lite\.min\.js/.test(text)) fail('the report inlines Vega-Lite');
+  for (const [id, texts] of Object.entries(charts.texts)) {
+    const set = sets[Number(id.startsWith('hist-') ? id.slice(5) : charts.scatter.find((c) => c.id === id).set)];
+    const unfilled = texts.filter((t) => /@[a-z_]+@/.test(t.text));
+    if (unfilled.length) fail(`${id}: unfilled template text ${JSON.stringify(unfilled)}`);
+    const roles = (role) => texts.filter((t) => t.role === role).map((t) => t.text);
+    if (!roles('title-text').some((t) => t.length > 0)) fail(`${id}: no title`);
+    const metricTitle = id.startsWith('hist-') ? roles('axis-title') : roles('legend-title');
+    if (!metricTitle.includes(set.metric)) fail(`${id}: no ${id.startsWith('hist-') ? 'axis' : 'legend'} title ${set.metric} (${metricTitle})`);
+  }
+  for (const [id, tip] of Object.entries(charts.tooltips)) {
+    const set = sets[charts.scatter.find((c) => c.id === id).set];
+    const keys = tip ? Object.keys(tip) : [];
+    if (keys.length !== 4 || keys[2] !== set.metric || keys[3] !== 'setup' || keys.some((k) => /@/.test(k)) ||
+        !Object.values(tip).every((v) => typeof v === 'string' && v.length > 0)) {
+      fail(`${id}: point tooltip ${JSON.stringify(tip)}`);
+    }
+  }
 
   // Every table number against the JSON report.
   const cells = await page.evaluate(() => [...document.querySelectorAll('[data-key]')].map((el) => ({
