@@ -157,12 +157,19 @@ constexpr std::string_view kPageScript = R"JS(
     jobs.push(embed(el, spec, 'svg'));
   });
 
-  // A scatterplot's sample arrives as columns of 16-bit codes over [lo, hi]
-  // (report.cpp, quantised()); 65535 is a missing value.
+  // A scatterplot's sample arrives as base64 columns of 16-bit codes over [lo, hi]
+  // (report.cpp, quantised()); 65535 is a missing value. Uint8Array.fromBase64 decodes
+  // natively where the browser has it (2025 on); atob otherwise.
+  const bytes = (b64) => {
+    if (Uint8Array.fromBase64) return Uint8Array.fromBase64(b64);
+    const bin = atob(b64), out = new Uint8Array(bin.length);
+    for (let i = 0; i < bin.length; i++) out[i] = bin.charCodeAt(i);
+    return out;
+  };
   const column = (c) => {
-    const bin = atob(c.codes), out = new Array(bin.length >> 1), k = (c.hi - c.lo) / 65534;
+    const b = bytes(c.codes), out = new Array(b.length >> 1), k = (c.hi - c.lo) / 65534;
     for (let i = 0; i < out.length; i++) {
-      const code = bin.charCodeAt(2 * i) | (bin.charCodeAt(2 * i + 1) << 8);
+      const code = b[2 * i] | (b[2 * i + 1] << 8);
       out[i] = code === 65535 ? null : c.lo + code * k;
     }
     return out;
@@ -258,8 +265,8 @@ constexpr std::string_view kPageScript = R"JS(
       scat.appendChild(el);
       // Built when its turn comes, after the histograms are drawn.
       later.push(() => {
-        const xs = column(p.xs), ys = column(p.ys), v = column(p.v), inc = atob(p.inc);
-        const pts = xs.map((x, i) => ({x, y: ys[i], v: v[i], setup: inc.charCodeAt(i) ? 'included' : 'excluded'}));
+        const xs = column(p.xs), ys = column(p.ys), v = column(p.v), inc = bytes(p.inc);
+        const pts = xs.map((x, i) => ({x, y: ys[i], v: v[i], setup: inc[i] ? 'included' : 'excluded'}));
         const bpts = [];
         p.boundaries.forEach((b) => {
           b.points.forEach((pt) => bpts.push({x: pt.x, y: pt.y, key: b.label + ':' + pt.seg, requirement: b.text}));
