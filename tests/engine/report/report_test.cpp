@@ -210,6 +210,15 @@ TEST(Report, SelfContained) {
   EXPECT_EQ(html.find("<link"), std::string::npos);
   EXPECT_NE(html.find("vegaEmbed"), std::string::npos);
   EXPECT_NE(html.find("data-key=\"n_included\""), std::string::npos);
+  // The charts come compiled to Vega (compile_charts.mjs): no Vega-Lite in the page.
+  const std::string templates = "<script type=\"application/json\" id=\"chart-templates\">{\"histogram\":";
+  EXPECT_NE(html.find(templates), std::string::npos);
+  EXPECT_EQ(html.find("vega-lite.min.js"), std::string::npos);
+  // Scripts and data as ASCII (ascii_scripts.mjs says why).
+  const auto scripts = html.find("<script");
+  ASSERT_NE(scripts, std::string::npos);
+  EXPECT_TRUE(std::all_of(html.begin() + static_cast<std::ptrdiff_t>(scripts), html.end(),
+                          [](char c) { return static_cast<unsigned char>(c) < 0x80; }));
 }
 
 }  // namespace
