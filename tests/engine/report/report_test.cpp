@@ -211,7 +211,8 @@ TEST(Report, SelfContained) {
   EXPECT_NE(html.find("vegaEmbed"), std::string::npos);
   EXPECT_NE(html.find("data-key=\"n_included\""), std::string::npos);
   // The charts come compiled to Vega (compile_charts.mjs): no Vega-Lite in the page.
-  const std::string templates = "<script type=\"application/json\" id=\"chart-templates\">{\"histogram\":";
+  const std::string templates =
+      "<script type=\"application/json\" id=\"chart-templates\">{\"histogram\":";
   EXPECT_NE(html.find(templates), std::string::npos);
   EXPECT_EQ(html.find("vega-lite.min.js"), std::string::npos);
   // Scripts and data as ASCII (ascii_scripts.mjs says why).
