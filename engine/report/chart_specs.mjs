@@ -58,7 +58,10 @@ export const scatter = {
     {data: {name: 'points'},
      params: [{name: 'zoom', select: 'interval', bind: 'scales'},
               {name: 'pick', select: {type: 'point', fields: ['setup']}, bind: 'legend'}],
-     mark: {type: 'point', filled: true, opacity: 0.8},
+     // The tooltip is the point's datum, formatted by the page on hover (the page
+     // script's pointTooltip): formatting three numbers for each of 20 000 points when
+     // the chart is drawn was a tenth of its time.
+     mark: {type: 'point', filled: true, opacity: 0.8, tooltip: {expr: 'datum'}},
      encoding: {
        x: {field: 'x', type: 'quantitative', title: '@x@', scale: {domain: {expr: 'x_domain'}, nice: false, zero: false}},
        y: {field: 'y', type: 'quantitative', title: '@y@', scale: {domain: {expr: 'y_domain'}, nice: false, zero: false}},
@@ -67,9 +70,7 @@ export const scatter = {
        shape: {field: 'setup', type: 'nominal', title: null,
                scale: {domain: ['included', 'excluded'], range: ['circle', 'cross']}},
        size: {condition: {test: "datum.setup === 'excluded'", value: 22}, value: 12},
-       opacity: {condition: {param: 'pick', value: 0.8}, value: 0.04},
-       tooltip: [{field: 'x', title: '@x@', format: '.5~g'}, {field: 'y', title: '@y@', format: '.5~g'},
-                 {field: 'v', title: '@metric@', format: '.5~g'}, {field: 'setup'}]}},
+       opacity: {condition: {param: 'pick', value: 0.8}, value: 0.04}}},
     {data: {name: 'boundaries'}, mark: {type: 'line', color: '#e4002b', strokeWidth: 2.5, clip: true},
      encoding: {x: {field: 'x', type: 'quantitative'}, y: {field: 'y', type: 'quantitative'},
                 detail: {field: 'key'}, order: {field: 'x'}, tooltip: [{field: 'requirement'}]}},

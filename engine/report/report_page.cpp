@@ -118,11 +118,23 @@ constexpr std::string_view kPageScript = R"JS(
     }
     return spec;
   };
-  const embed = (el, spec, renderer) =>
-    vegaEmbed(el, spec, {mode: 'vega', renderer, actions: {export: true, source: true, compiled: false, editor: false}}).then((r) => {
+  const embed = (el, spec, renderer, tooltip = true) =>
+    vegaEmbed(el, spec, {mode: 'vega', renderer, tooltip, actions: {export: true, source: true, compiled: false, editor: false}}).then((r) => {
       views[el.id] = r.view;
       if (times.first_chart_ms === undefined) mark('first-chart');
     });
+  // A scatterplot point's tooltip: its datum (chart_specs.mjs), shown as the plotted
+  // columns, the metric (5 significant digits) and whether it is included, by the
+  // tooltip handler vega-embed gave the first histogram (vega-embed does not export
+  // it; the handlers of all charts share one tooltip element anyway).
+  const pointTooltip = (p) => (handler, event, item, value) => {
+    const show = views['hist-0'].tooltip();
+    if (value && item && value === item.datum && item.mark.marktype === 'symbol') {
+      const f = views['hist-0'].locale().format('.5~g');
+      value = {[p.x]: f(value.x), [p.y]: f(value.y), [M.metric]: f(value.v), setup: value.setup};
+    }
+    return show(handler, event, item, value);
+  };
   const jobs = [];
   const B = M.bins;
   const maxAll = Math.max(1, ...B.all);
@@ -287,7 +299,7 @@ constexpr std::string_view kPageScript = R"JS(
           x_domain: dom.x, y_domain: dom.y, v_domain: p.v_domain,
         }, {points: pts, boundaries: bpts, labels});
         el.dataset.points = String(pts.length);
-        return embed(el, spec, 'canvas');
+        return embed(el, spec, 'canvas', pointTooltip(p));
       });
       k++;
     });

@@ -10,7 +10,8 @@
 //     boundary lines;
 //   - the charts' templates filled in: no Vega-Lite in the page (compiled at build
 //     time), no unfilled placeholder in any text drawn, the metric as the histogram's
-//     axis title and the scatterplot's legend title, point tooltips keyed by column;
+//     axis title and the scatterplot's legend title; a point's tooltip on hover: the
+//     plotted columns, the metric and included/excluded;
 //   - every number of the summary and requirement tables equal to `--format json`;
 //   - a full-page screenshot saved beside the report, and the size and open time printed.
 // usage: node check_report.mjs --screen EXE --out DIR --name NAME [--max-open-ms MS]
@@ -114,9 +115,9 @@ try {
                 boundaries: Number(el.dataset.boundaries), boundary_points: items(el.id, 'line').length};
       }),
       menus: document.querySelectorAll('.vega-embed .vega-actions').length,
-      // Every text Vega drew (titles, axis and legend titles, labels) by role, and the
-      // tooltip of a scatterplot's first point: the charts are templates filled in by
-      // the page, so a value it failed to fill would show here.
+      // Every text Vega drew (titles, axis and legend titles, labels) by role: the
+      // charts are templates filled in by the page, so a value it failed to fill would
+      // show here.
       texts: Object.fromEntries([...document.querySelectorAll('.chart')].map((el) => {
         const out = [];
         const walk = (node) => {
@@ -127,15 +128,6 @@ try {
         };
         walk(window.mountscreenViews[el.id].scenegraph().root);
         return [el.id, out];
-      })),
-      tooltips: Object.fromEntries([...document.querySelectorAll('.chart.scatter')].map((el) => {
-        let tip = null;
-        const walk = (node) => {
-          if (node.marktype === 'symbol' && node.role === 'mark' && node.items.length && !tip) tip = node.items[0].tooltip;
-          for (const it of node.items ?? []) for (const m of it.items ?? []) walk(m);
-        };
-        walk(window.mountscreenViews[el.id].scenegraph().root);
-        return [el.id, tip];
       })),
       vega_lite_in_page: typeof window.vegaLite !== 'undefined',
     };
@@ -187,13 +179,47 @@ try {
     const metricTitle = id.startsWith('hist-') ? roles('axis-title') : roles('legend-title');
     if (!metricTitle.includes(set.metric)) fail(`${id}: no ${id.startsWith('hist-') ? 'axis' : 'legend'} title ${set.metric} (${metricTitle})`);
   }
-  for (const [id, tip] of Object.entries(charts.tooltips)) {
-    const set = sets[charts.scatter.find((c) => c.id === id).set];
-    const keys = tip ? Object.keys(tip) : [];
-    if (keys.length !== 4 || keys[2] !== set.metric || keys[3] !== 'setup' || keys.some((k) => /@/.test(k)) ||
-        !Object.values(tip).every((v) => typeof v === 'string' && v.length > 0)) {
-      fail(`${id}: point tooltip ${JSON.stringify(tip)}`);
+  // A point's tooltip as a person sees it: the mouse over a point of each scatterplot
+  // (the first few points, until one is not under a boundary or its label), the tooltip
+  // element's rows read back: the two plotted columns (the axis titles), the metric and
+  // included/excluded, the numbers to 5 significant digits.
+  for (const c of charts.scatter) {
+    const set = sets[c.set];
+    const axes = charts.texts[c.id].filter((t) => t.role === 'axis-title').map((t) => t.text);
+    await page.$eval('#' + c.id, (el) => el.scrollIntoView());
+    let rows = null;
+    for (let k = 0; k < 20 && !rows; k++) {
+      const at = await page.evaluate(([id, k]) => {
+        const view = window.mountscreenViews[id];
+        let pts = null;
+        const walk = (node) => {
+          if (node.marktype === 'symbol' && node.role === 'mark' && !pts) pts = node.items;
+          for (const it of node.items ?? []) for (const m of it.items ?? []) walk(m);
+        };
+        walk(view.scenegraph().root);
+        const r = document.querySelector('#' + id + ' canvas').getBoundingClientRect();
+        const [ox, oy] = view.origin();
+        const p = pts[Math.floor(k * pts.length / 20)];
+        return {x: r.left + ox + p.x, y: r.top + oy + p.y};
+      }, [c.id, k]);
+      await page.mouse.move(at.x, at.y);
+      rows = await page.waitForFunction(() => {
+        const el = document.getElementById('vg-tooltip-element');
+        if (!el || !el.classList.contains('visible')) return null;
+        const out = [...el.querySelectorAll('tr')].map((tr) => [tr.querySelector('.key')?.textContent, tr.querySelector('.value')?.textContent]);
+        return out.length && out[out.length - 1][0] === 'setup' ? out : null;
+      }, null, {timeout: 1000}).then((h) => h.jsonValue()).catch(() => null);
     }
+    const keys = rows ? rows.map((r) => r[0]) : [];
+    const want = [...axes.slice(0, 2).sort(), set.metric, 'setup'];
+    // (d3-format writes a minus sign, U+2212, not a hyphen.)
+    const digits = (v) => v.replace(/^[-\u2212]/, '').replace(/e.*$/, '').replace('.', '').replace(/^0+/, '');
+    const numbers = rows ? rows.slice(0, 3).every((r) => /^[-\u2212]?[0-9.]+(e[-+][0-9]+)?$/.test(r[1]) && digits(r[1]).length <= 5) : false;
+    if (!rows || [...keys.slice(0, 2)].sort().join() !== want.slice(0, 2).join() || keys[2] !== want[2] || keys[3] !== 'setup' ||
+        !numbers || !['included', 'excluded'].includes(rows[3][1])) {
+      fail(`${c.id}: point tooltip ${JSON.stringify(rows)}, want keys ${want}`);
+    }
+    await page.mouse.move(0, 0);
   }
 
   // Every table number against the JSON report.
