@@ -30,3 +30,6 @@ add_test(NAME report_sampled
   COMMAND ${check} --name sampled --histograms 1 --scatterplots 1 -- run rules/new.req ${data} --report-max-points 1000)
 set_tests_properties(report_single report_compare report_scatter_option report_sampled PROPERTIES
   FIXTURES_REQUIRED report_data LABELS report WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 120)
+# The build step that writes the inlined libraries as ASCII: same meaning, or a stop.
+add_test(NAME report_ascii_scripts COMMAND ${MOUNTSCREEN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/ascii_scripts_test.mjs)
+set_tests_properties(report_ascii_scripts PROPERTIES LABELS report)
