@@ -31,7 +31,7 @@ const fromMark = opt('--from', null), toMark = opt('--to', 'mountscreen:all-char
 const traceOut = opt('--trace', path.join(os.tmpdir(), 'mountscreen-report-trace.json'));
 const file = args[0];
 if (!file) {
-  console.error('usage: node bench/report_profile.mjs [--top N] [--trace OUT.json] REPORT.html');
+  console.error('usage: node bench/report_profile.mjs [--top N] [--trace OUT.json] [--from MARK] [--to MARK] REPORT.html');
   process.exit(2);
 }
 
@@ -76,14 +76,22 @@ for (const [name, file] of [['vega.min.js', 'vega/build/vega.min.js.map'], ['veg
       if (v.length > 1) src += v[1], line += v[2];
       cols.push(col), srcs.push(src), lines.push(line);
     }
-    sourceMaps[name] = {cols, srcs, lines, sources: map.sources};
+    // The page inlines the bundle with its non-ASCII characters as 6-character \u
+    // escapes (engine/report/ascii_scripts.mjs): where they were, to map the page's
+    // columns back to the bundle's.
+    const text = fs.readFileSync(path.join(web, file.replace(/\.map$/, '')), 'utf8');
+    const wide = [];
+    for (let i = 0; i < text.length; i++) if (text.charCodeAt(i) > 127) wide.push(i);
+    sourceMaps[name] = {cols, srcs, lines, sources: map.sources, wide};
   } catch { /* no map: by script only */ }
 }
 // The original place of a column of a bundle: {pkg, at: 'file.js:line'}, the package
 // from a path such as ../../vega-scenegraph/build/x.js or
 // ../../../node_modules/d3-format/src/locale.js.
-const original = (script, col) => {
+const original = (script, pageCol) => {
   const m = sourceMaps[script];
+  let col = pageCol;
+  m.wide.forEach((p, i) => { if (p + 5 * i + 5 < pageCol) col -= 5; });
   let lo = 0, hi = m.cols.length - 1;
   while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (m.cols[mid] <= col) lo = mid; else hi = mid - 1; }
   const parts = m.sources[m.srcs[lo]].split('/').filter((p) => p !== '..' && p !== 'node_modules');
