@@ -65,7 +65,10 @@ std::pair<double, double> select_metric(const RuleSetRows& rows, std::uint8_t ne
 // above exactly, whatever the bins' scale.
 class BinnedMetric {
  public:
-  // `rows` must hold built bins and outlive this.
+  // `rows` must hold built bins (else std::logic_error) and outlive this; `threads`
+  // cut each gathering pass (0: every core; the results do not depend on it).
+  // Memory: the opened bins' values, a few hundred to a few thousand per bin for a
+  // scale that spans the data; all of them in the worst case (every row in one bin).
   explicit BinnedMetric(const RuleSetRows& rows, int threads = 0);
 
   [[nodiscard]] Counts counts() const { return counts_; }
