@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <future>
 #include <nlohmann/json.hpp>
 
 #include "engine/expr/reference.hpp"
