@@ -21,6 +21,14 @@ bool numeric(io::ValueType t) {
          t == io::ValueType::int64 || t == io::ValueType::boolean;
 }
 
+// A column chunk's min or max as a double, when the statistics hold one.
+std::optional<double> stat_as_double(const io::parquet::StatValue& v) {
+  if (const auto* x = std::get_if<double>(&v)) return *x;
+  if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
+  if (const auto* t = std::get_if<bool>(&v)) return *t ? 1.0 : 0.0;
+  return std::nullopt;
+}
+
 }  // namespace
 
 struct Dataset::Impl {
@@ -191,13 +199,7 @@ std::vector<std::optional<expr::ValueRange>> Dataset::column_ranges(std::size_t 
                             (d.converted == io::ConvertedType::uint_64 ||
                              (d.logical.kind == io::LogicalType::Kind::integer && !d.logical.is_signed));
     if (unsigned64) continue;
-    const auto as_double = [](const io::parquet::StatValue& v) -> std::optional<double> {
-      if (const auto* x = std::get_if<double>(&v)) return *x;
-      if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
-      if (const auto* t = std::get_if<bool>(&v)) return *t ? 1.0 : 0.0;
-      return std::nullopt;
-    };
-    const auto lo = as_double(st.min), hi = as_double(st.max);
+    const auto lo = stat_as_double(st.min), hi = stat_as_double(st.max);
     if (!lo || !hi || std::isnan(*lo) || std::isnan(*hi) || *lo > *hi) continue;
     out[c] = expr::ValueRange{*lo, *hi, false};
   }
@@ -212,9 +214,8 @@ std::optional<std::pair<double, double>> Dataset::value_bounds(const std::string
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (std::size_t b = 0; b < r.num_row_groups(); ++b) {
     const io::parquet::ChunkStatistics& st = r.chunk(b, *col).statistics;
-    const double* mn = std::get_if<double>(&st.min);
-    const double* mx = std::get_if<double>(&st.max);
-    if (mn == nullptr || mx == nullptr || std::isnan(*mn) || std::isnan(*mx)) return std::nullopt;
+    const auto mn = stat_as_double(st.min), mx = stat_as_double(st.max);
+    if (!mn || !mx || std::isnan(*mn) || std::isnan(*mx)) return std::nullopt;
     lo = std::min(lo, *mn);
     hi = std::max(hi, *mx);
   }

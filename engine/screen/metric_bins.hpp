@@ -9,10 +9,9 @@
 // one by one). The binning only has to be monotone; its scale decides how many values
 // a bin holds, so how much a gather costs.
 #pragma once
-#include <array>
 #include <bit>
+#include <cstddef>
 #include <cstdint>
-#include <utility>
 #include <vector>
 
 namespace mountscreen::screen {

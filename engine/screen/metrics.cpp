@@ -264,6 +264,10 @@ void BinnedMetric::want_included_percentile(double p) {
   want_select(kValid | kIncluded, percentile_ranks(counts_.included, p).lo);
 }
 
+void BinnedMetric::want_switchover() {
+  if (switchover_undefined(counts_) == nullptr) want_select(kValid, static_cast<std::size_t>(counts_.included - 1));
+}
+
 void BinnedMetric::open(std::size_t bin) {
   wanted_.push_back(bin);
   std::vector<std::size_t> todo;

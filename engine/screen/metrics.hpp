@@ -82,8 +82,9 @@ class BinnedMetric {
   // As switchover(rows) and included_percentile(rows, p).
   Switchover switchover();
   double included_percentile(double p);
-  // The ranks included_percentile(p) selects (none when nothing is included).
+  // The ranks included_percentile(p) and switchover() select (none when undefined).
   void want_included_percentile(double p);
+  void want_switchover();
 
  private:
   struct Opened {

@@ -69,8 +69,7 @@ ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const Datase
   if (!limit.value) limit_from = limit.reference != nullptr ? &binned.back() : &binned.front();
   if (limit_from != nullptr) limit_from->want_included_percentile(limit.percentile);
   for (std::size_t i = 0; i < sets.size(); ++i) {
-    const Counts c = binned[i].counts();
-    if (c.included > 0 && c.excluded > 0) binned[i].want_select(kValid, static_cast<std::size_t>(c.included - 1));
+    binned[i].want_switchover();
     if (limit.value) binned[i].want_at(*limit.value);
   }
 
