@@ -104,81 +104,113 @@ std::size_t Dataset::batch_rows(std::size_t b) const {
 
 namespace {
 
-// Points `view` at the columns of `view.storage` (in the requested order), converting
-// those that are not DOUBLE.
-void point_at(BatchView& view, const std::vector<const io::Column*>& cols, std::size_t rows) {
-  view.rows = rows;
-  view.values.resize(cols.size());
-  view.validity.resize(cols.size());
-  view.converted.resize(cols.size());
-  for (std::size_t k = 0; k < cols.size(); ++k) {
-    if (cols[k] == nullptr) {  // not read
-      view.values[k] = nullptr;
-      view.validity[k] = nullptr;
-      continue;
-    }
-    const io::Column& c = *cols[k];
-    view.validity[k] = c.validity.empty() ? nullptr : c.validity.data();
-    const auto* d = std::get_if<std::vector<double>>(&c.values);
-    if (d != nullptr && c.validity.empty()) {  // read in place
-      view.values[k] = d->data();
-      continue;
-    }
-    // Converted (or, for DOUBLE with NULLs, copied), NaN in every NULL slot
-    // whatever the source stored there.
-    std::vector<double>& out = view.converted[k];
-    out.resize(rows);
-    std::visit(
-        [&](const auto& v) {
-          using V = std::decay_t<decltype(v)>;
-          if constexpr (std::is_same_v<V, io::StringVector>) {
-            std::fill(out.begin(), out.end(), std::numeric_limits<double>::quiet_NaN());
-          } else {
-            for (std::size_t i = 0; i < rows; ++i) out[i] = static_cast<double>(v[i]);
-          }
-        },
-        c.values);
-    if (!c.validity.empty()) {
-      for (std::size_t i = 0; i < rows; ++i) {
-        if (c.validity[i] == 0) out[i] = std::numeric_limits<double>::quiet_NaN();
-      }
-    }
-    view.values[k] = out.data();
+// Points entry k of `view` at column `c` (nullptr: not read), converting a column
+// that is not DOUBLE.
+void point_at(BatchView& view, std::size_t k, const io::Column* c) {
+  const std::size_t rows = view.rows;
+  if (c == nullptr) {
+    view.values[k] = nullptr;
+    view.validity[k] = nullptr;
+    return;
   }
+  view.validity[k] = c->validity.empty() ? nullptr : c->validity.data();
+  const auto* d = std::get_if<std::vector<double>>(&c->values);
+  if (d != nullptr && c->validity.empty()) {  // read in place
+    view.values[k] = d->data();
+    return;
+  }
+  // Converted (or, for DOUBLE with NULLs, copied), NaN in every NULL slot whatever the
+  // source stored there.
+  std::vector<double>& out = view.converted[k];
+  out.resize(rows);
+  std::visit(
+      [&](const auto& v) {
+        using V = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<V, io::StringVector>) {
+          std::fill(out.begin(), out.end(), std::numeric_limits<double>::quiet_NaN());
+        } else {
+          for (std::size_t i = 0; i < rows; ++i) out[i] = static_cast<double>(v[i]);
+        }
+      },
+      c->values);
+  if (!c->validity.empty()) {
+    for (std::size_t i = 0; i < rows; ++i) {
+      if (c->validity[i] == 0) out[i] = std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  view.values[k] = out.data();
 }
 
 }  // namespace
 
+std::vector<std::size_t> Dataset::resolve(const std::vector<std::string>& names) const {
+  if (impl_->parquet) return impl_->parquet->resolve(names);
+  std::vector<std::size_t> out;
+  const io::Table& t = *impl_->csv;
+  for (const std::string& n : names) {
+    const io::Column* c = t.find(n);
+    if (c == nullptr) throw std::logic_error(fmt::format("column '{}' not in the CSV", n));
+    out.push_back(static_cast<std::size_t>(c - t.columns.data()));
+  }
+  return out;
+}
+
+void Dataset::reserve_readers(std::size_t n) const {
+  if (impl_->parquet) impl_->parquet->reserve_workers(n);
+}
+
+void Dataset::begin_view(std::size_t b, std::size_t columns, BatchView& view) const {
+  view.rows = batch_rows(b);
+  view.values.assign(columns, nullptr);
+  view.validity.assign(columns, nullptr);
+  view.storage.resize(columns);
+  view.converted.resize(columns);
+}
+
+void Dataset::read_column(std::size_t b, std::size_t column, std::size_t k, BatchView& view,
+                          std::size_t worker) const {
+  if (impl_->parquet) {
+    impl_->parquet->read_chunk(b, column, view.storage[k], worker);
+    point_at(view, k, &view.storage[k]);
+  } else {
+    point_at(view, k, &impl_->csv->columns[column]);
+  }
+}
+
 void Dataset::read_views(std::size_t first, std::size_t count, const std::vector<std::string>& names,
                          std::vector<BatchView>& out, const std::vector<std::vector<std::uint8_t>>* skip) const {
   out.resize(count);
-  std::vector<const io::Column*> cols(names.size());
   const auto skipped = [&](std::size_t k, std::size_t c) { return skip != nullptr && (*skip)[k][c] != 0; };
-  if (impl_->parquet) {
-    const auto idx = impl_->parquet->resolve(names);
-    std::vector<std::vector<std::size_t>> wanted(count);
+  const std::vector<std::size_t> idx = resolve(names);
+  for (std::size_t k = 0; k < count; ++k) begin_view(first + k, names.size(), out[k]);
+  if (!impl_->parquet) {
     for (std::size_t k = 0; k < count; ++k) {
       for (std::size_t c = 0; c < names.size(); ++c) {
-        if (!skipped(k, c)) wanted[k].push_back(idx[c]);
+        if (!skipped(k, c)) read_column(first + k, idx[c], c, out[k], 0);
       }
-    }
-    std::vector<io::Table> tables(count);
-    for (std::size_t k = 0; k < count; ++k) std::swap(tables[k], out[k].storage);
-    impl_->parquet->read_row_groups(first, wanted, tables);
-    for (std::size_t k = 0; k < count; ++k) {
-      std::swap(tables[k], out[k].storage);
-      std::size_t j = 0;
-      for (std::size_t c = 0; c < names.size(); ++c) cols[c] = skipped(k, c) ? nullptr : &out[k].storage.columns[j++];
-      point_at(out[k], cols, out[k].storage.num_rows);
     }
     return;
   }
-  const io::Table& t = *impl_->csv;
-  for (std::size_t c = 0; c < names.size(); ++c) {
-    cols[c] = t.find(names[c]);
-    if (cols[c] == nullptr) throw std::logic_error(fmt::format("column '{}' not in the CSV", names[c]));
+  // Every chunk of the `count` batches decoded side by side on the reader's threads,
+  // into the views' own storage (moved out and back, so its capacity is reused).
+  std::vector<std::vector<std::size_t>> wanted(count);
+  std::vector<io::Table> tables(count);
+  for (std::size_t k = 0; k < count; ++k) {
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      if (skipped(k, c)) continue;
+      wanted[k].push_back(idx[c]);
+      tables[k].columns.push_back(std::move(out[k].storage[c]));
+    }
   }
-  for (std::size_t k = 0; k < count; ++k) point_at(out[k], cols, t.num_rows);
+  impl_->parquet->read_row_groups(first, wanted, tables);
+  for (std::size_t k = 0; k < count; ++k) {
+    std::size_t j = 0;
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      if (skipped(k, c)) continue;
+      out[k].storage[c] = std::move(tables[k].columns[j++]);
+      point_at(out[k], c, &out[k].storage[c]);
+    }
+  }
 }
 
 std::vector<std::optional<expr::ValueRange>> Dataset::column_ranges(std::size_t b,

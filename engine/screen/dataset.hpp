@@ -31,7 +31,7 @@ struct BatchView {
   std::vector<const double*> values;
   std::vector<const std::uint8_t*> validity;
 
-  io::Table storage;                           // the decoded columns
+  std::vector<io::Column> storage;             // per requested column: its decoded chunk
   std::vector<std::vector<double>> converted;  // non-DOUBLE columns as doubles
 };
 
@@ -62,6 +62,16 @@ class Dataset {
   void read_views(std::size_t first, std::size_t count, const std::vector<std::string>& names,
                   std::vector<BatchView>& out,
                   const std::vector<std::vector<std::uint8_t>>* skip = nullptr) const;
+  // The same one column at a time, for a scan that schedules its own threads: resolve
+  // the names once (InputError for an unknown one), reserve_readers(n) once, then for
+  // each batch begin_view (every entry unread: null pointers) and read_column per
+  // wanted entry. read_column calls with distinct workers (< n) and distinct views may
+  // run concurrently; the pointers of entry k stay valid until it is read into again.
+  [[nodiscard]] std::vector<std::size_t> resolve(const std::vector<std::string>& names) const;
+  void reserve_readers(std::size_t n) const;
+  void begin_view(std::size_t b, std::size_t columns, BatchView& view) const;
+  void read_column(std::size_t b, std::size_t column, std::size_t k, BatchView& view,
+                   std::size_t worker) const;
   // What the file's statistics guarantee about the named columns in batch `b`: a range
   // when the column chunk holds no NULL and no NaN and its min/max are trustworthy
   // (integers and booleans; floating-point columns only in files whose writer states

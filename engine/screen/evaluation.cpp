@@ -1,13 +1,13 @@
 #include "engine/screen/evaluation.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
+#include <condition_variable>
 #include <exception>
 #include <functional>
-#include <future>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <thread>
 
 #include "engine/expr/program.hpp"
@@ -33,18 +33,18 @@ struct Worker {
   std::vector<std::vector<std::int64_t>> fails, alone;  // per rule set, per requirement
   std::vector<std::uint16_t> n_failed;                  // per row of a batch
   std::vector<MetricBinCounter> bins;                   // per rule set, when asked
+  std::size_t rows_binned = 0;                          // since the bins were last flushed
 };
 
-// The metric's bin scale: from the file's statistics when it has them, else from the
-// first batches read (values beyond that range share the edge bins: still exact).
-BinScale metric_scale(const Dataset& data, const std::string& name,
-                      const std::vector<BatchView>& views, std::size_t count, std::size_t column) {
-  if (const auto b = data.value_bounds(name)) return BinScale::covering(b->first, b->second);
+// A worker's 32-bit bin counts are added into the totals before they could overflow.
+constexpr std::size_t kFlushRows = std::size_t{1} << 31;
+
+// The metric's bin scale from the values of one batch, when the file's statistics give
+// none (values beyond that range share the edge bins: still exact).
+BinScale metric_scale(const BatchView& view, std::size_t column) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  for (std::size_t k = 0; k < count; ++k) {
-    const double* v = views[k].values[column];
-    if (v == nullptr) continue;
-    for (std::size_t i = 0; i < views[k].rows; ++i) {
+  if (const double* v = view.values[column]) {
+    for (std::size_t i = 0; i < view.rows; ++i) {
       lo = std::min(lo, v[i]);  // NaN never wins either comparison
       hi = std::max(hi, v[i]);
     }
@@ -176,103 +176,150 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
     }
   }
 
-  // Batches are read `threads` at a time (decoded side by side), then cut into pieces
-  // of rows that the workers take in turn. The next read runs while this one is
-  // evaluated (two sets of views, used in turn): the cores that one phase leaves idle
-  // at its end, the other fills.
-  struct Group {
-    std::size_t first = 0, count = 0;
-    std::vector<BatchView> views;
-    // Per batch: per rule set, per requirement, what the statistics decide (empty:
-    // nothing); per column, whether it is left unread.
-    std::vector<std::vector<std::vector<expr::Truth>>> decided;
-    std::vector<std::vector<std::uint8_t>> skip;
-    std::int64_t n_decided = 0;
-  };
-  const auto prepare = [&](Group& g, std::size_t first) {
-    g.first = first;
-    g.count = std::min(threads, n_batches - first);
-    const std::size_t count = g.count;
-    auto& decided = g.decided;
-    auto& skip = g.skip;
-    g.n_decided = 0;
-    decided.assign(count, std::vector<std::vector<expr::Truth>>(rule_sets.size()));
-    skip.assign(count, std::vector<std::uint8_t>(names.size(), 0));
-    for (std::size_t k = 0; k < count && options.use_statistics; ++k) {
-      const auto ranges = data.column_ranges(first + k, names);
-      // A column can stay unread when its range is known (no NaN, no NULL: its input
-      // check is vacuous), it is no metric nor the id, and every requirement reading
-      // it is decided.
-      std::vector<std::uint8_t> needed(names.size(), 0);
-      for (std::size_t c = 0; c < names.size(); ++c) needed[c] = !ranges[c].has_value();
-      for (std::size_t r = 0; r < rule_sets.size(); ++r) needed[metric_col[r]] = 1;
-      if (id_column >= 0) needed[static_cast<std::size_t>(id_column)] = 1;
-      for (std::size_t r = 0; r < rule_sets.size(); ++r) {
-        std::vector<std::optional<expr::ValueRange>> slot_ranges;
-        for (const std::size_t c : slots[r]) slot_ranges.push_back(ranges[c]);
-        const auto& reqs = rule_sets[r]->requirements;
-        std::vector<expr::Truth> d(reqs.size(), expr::Truth::unknown);
-        bool any = false;
-        for (std::size_t q = 0; q < reqs.size(); ++q) {
-          d[q] = expr::truth_of(reqs[q].condition, slot_ranges);
-          any |= d[q] != expr::Truth::unknown;
-          g.n_decided += d[q] != expr::Truth::unknown;
-          if (d[q] != expr::Truth::unknown) continue;
-          for (std::size_t s = 0; s < slots[r].size(); ++s) {
-            if (reads[r][q][s]) needed[slots[r][s]] = 1;
-          }
+  // What the statistics decide per batch (per rule set, per requirement; empty:
+  // nothing) and which columns each batch leaves unread: known before any data is.
+  std::vector<std::vector<std::vector<expr::Truth>>> decided(
+      n_batches, std::vector<std::vector<expr::Truth>>(rule_sets.size()));
+  std::vector<std::vector<std::uint8_t>> skip(n_batches,
+                                              std::vector<std::uint8_t>(names.size(), 0));
+  for (std::size_t b = 0; b < n_batches && options.use_statistics; ++b) {
+    const auto ranges = data.column_ranges(b, names);
+    // A column can stay unread when its range is known (no NaN, no NULL: its input
+    // check is vacuous), it is no metric nor the id, and every requirement reading it
+    // is decided.
+    std::vector<std::uint8_t> needed(names.size(), 0);
+    for (std::size_t c = 0; c < names.size(); ++c) needed[c] = !ranges[c].has_value();
+    for (std::size_t r = 0; r < rule_sets.size(); ++r) needed[metric_col[r]] = 1;
+    if (id_column >= 0) needed[static_cast<std::size_t>(id_column)] = 1;
+    for (std::size_t r = 0; r < rule_sets.size(); ++r) {
+      std::vector<std::optional<expr::ValueRange>> slot_ranges;
+      for (const std::size_t c : slots[r]) slot_ranges.push_back(ranges[c]);
+      const auto& reqs = rule_sets[r]->requirements;
+      std::vector<expr::Truth> d(reqs.size(), expr::Truth::unknown);
+      bool any = false;
+      for (std::size_t q = 0; q < reqs.size(); ++q) {
+        d[q] = expr::truth_of(reqs[q].condition, slot_ranges);
+        any |= d[q] != expr::Truth::unknown;
+        scan.decided += d[q] != expr::Truth::unknown;
+        if (d[q] != expr::Truth::unknown) continue;
+        for (std::size_t s = 0; s < slots[r].size(); ++s) {
+          if (reads[r][q][s]) needed[slots[r][s]] = 1;
         }
-        if (any) decided[k][r] = std::move(d);
       }
-      for (std::size_t c = 0; c < names.size(); ++c) skip[k][c] = needed[c] == 0;
+      if (any) decided[b][r] = std::move(d);
     }
-    data.read_views(first, count, names, g.views, &skip);
+    for (std::size_t c = 0; c < names.size(); ++c) skip[b][c] = needed[c] == 0;
+  }
+  scan.batches = static_cast<std::int64_t>(n_batches);
+  for (std::size_t b = 0; b < n_batches; ++b) {
+    for (std::size_t c = 0; c < names.size(); ++c)
+      (skip[b][c] ? scan.chunks_skipped : scan.chunks_read)++;
+  }
+  const std::vector<std::size_t> column_refs = data.resolve(names);
+  data.reserve_readers(threads);
+
+  // One pipeline on one pool: every thread takes the first piece of rows ready to
+  // evaluate, else decodes the next column chunk in file order. A batch's storage (a
+  // slot) is taken when its first chunk is handed out and given back when its last
+  // piece is evaluated; `threads + 1` slots keep every core busy while bounding memory
+  // to that many batches of the projected columns. No barrier between batches, so a
+  // core that finishes early always finds work.
+  struct Slot {
+    BatchView view;
+    std::size_t batch = 0;
+    std::size_t chunks_left = 0;  // chunks not yet decoded
+    std::size_t pieces_left = 0;  // pieces not yet evaluated
   };
-  Group groups[2];
-  if (n_batches > 0) prepare(groups[0], 0);
-  for (std::size_t gi = 0; n_batches > 0; ++gi) {
-    Group& group = groups[gi % 2];
-    const std::size_t first = group.first, count = group.count;
-    const std::vector<BatchView>& views = group.views;
-    const auto& decided = group.decided;
-    const auto& skip = group.skip;
-    const bool last = first + count >= n_batches;
-    std::future<void> read_ahead;
-    if (!last)
-      read_ahead =
-          std::async(std::launch::async, prepare, std::ref(groups[(gi + 1) % 2]), first + count);
-    scan.decided += group.n_decided;
-    if (options.metric_bins && first == 0) {
-      for (std::size_t r = 0; r < rule_sets.size(); ++r) {
-        const BinScale scale =
-            metric_scale(data, names[metric_col[r]], views, count, metric_col[r]);
-        for (Worker& w : workers) w.bins.emplace_back(scale);
+  struct Piece {
+    std::size_t slot, begin, end;
+  };
+  struct Chunk {
+    std::size_t batch, column;
+  };
+  std::vector<Chunk> chunks;
+  for (std::size_t b = 0; b < n_batches; ++b) {
+    for (std::size_t c = 0; c < names.size(); ++c) {
+      if (!skip[b][c]) chunks.push_back({b, c});
+    }
+  }
+  std::vector<Slot> slot_pool(std::min(n_batches, threads + 1));
+  std::vector<std::size_t> free_slots;
+  for (std::size_t i = slot_pool.size(); i-- > 0;) free_slots.push_back(i);
+  std::vector<std::ptrdiff_t> slot_of(n_batches, -1);
+  std::size_t next_chunk = 0;  // the next chunk to hand out
+  std::vector<Piece> ready;    // pieces to evaluate, taken from the front
+  std::size_t next_ready = 0;
+  std::vector<std::size_t> held;  // decoded batches waiting for the metric's bin scale
+  bool scale_known = !options.metric_bins;
+  std::size_t slots_done = 0;  // batches evaluated
+  bool stop = false;           // an error: hand out nothing more
+  std::vector<std::exception_ptr> chunk_errors(chunks.size());
+  std::exception_ptr eval_error;
+  std::mutex mutex, bins_mutex;
+  std::condition_variable wake;
+  if (names.empty()) slots_done = n_batches;  // nothing to read or evaluate
+
+  if (options.metric_bins) {
+    // From the file's statistics when it has them; else from the first batch read.
+    std::vector<BinScale> scales;
+    for (std::size_t r = 0; r < rule_sets.size() && !scale_known; ++r) {
+      const auto b = data.value_bounds(names[metric_col[r]]);
+      if (!b) break;
+      scales.push_back(BinScale::covering(b->first, b->second));
+    }
+    if (scales.size() == rule_sets.size()) {
+      for (Worker& w : workers) {
+        for (const BinScale& sc : scales) w.bins.emplace_back(sc);
       }
+      scale_known = true;
     }
-    scan.batches += static_cast<std::int64_t>(count);
-    for (std::size_t k = 0; k < count; ++k) {
-      for (std::size_t c = 0; c < names.size(); ++c)
-        (skip[k][c] ? scan.chunks_skipped : scan.chunks_read)++;
+  }
+  // With the lock held: makes a decoded batch's pieces ready (all of them at once, in
+  // row order).
+  const auto publish = [&](std::size_t si) {
+    Slot& slot = slot_pool[si];
+    for (std::size_t a = 0; a < slot.view.rows; a += kPieceRows) {
+      ready.push_back({si, a, std::min(slot.view.rows, a + kPieceRows)});
+      ++slot.pieces_left;
     }
-    struct Piece {
-      std::size_t view, begin, end;
-    };
-    std::vector<Piece> pieces;
-    for (std::size_t k = 0; k < count; ++k) {
-      for (std::size_t a = 0; a < views[k].rows; a += kPieceRows) {
-        pieces.push_back({k, a, std::min(views[k].rows, a + kPieceRows)});
-      }
+    if (slot.pieces_left == 0) {  // an empty batch
+      free_slots.push_back(si);
+      ++slots_done;
     }
-    std::atomic<std::size_t> next{0};
-    std::vector<std::exception_ptr> errors(threads);
-    const auto work = [&](std::size_t t) {
-      try {
-        Worker& w = workers[t];
-        expr::BatchInput in;
-        for (std::size_t p = next++; p < pieces.size(); p = next++) {
-          const Piece& piece = pieces[p];
-          const BatchView& view = views[piece.view];
-          const std::size_t base = batch_offset[first + piece.view];
+  };
+  // With the lock held: a batch's last chunk is decoded.
+  const auto decoded = [&](std::size_t si) {
+    if (scale_known) {
+      publish(si);
+      return;
+    }
+    held.push_back(si);
+    if (slot_pool[si].batch != 0) return;
+    // The first batch sets the bins' scale; the batches decoded before it wait.
+    const BatchView& v = slot_pool[si].view;
+    for (std::size_t r = 0; r < rule_sets.size(); ++r) {
+      const BinScale sc = metric_scale(v, metric_col[r]);
+      for (Worker& w : workers) w.bins.emplace_back(sc);
+    }
+    scale_known = true;
+    for (const std::size_t h : held) publish(h);
+    held.clear();
+  };
+
+  const auto work = [&](std::size_t t) {
+    Worker& w = workers[t];
+    expr::BatchInput in;
+    std::unique_lock lock(mutex);
+    for (;;) {
+      if (stop || slots_done == n_batches) break;
+      if (next_ready < ready.size()) {
+        const Piece piece = ready[next_ready++];
+        Slot& slot = slot_pool[piece.slot];
+        lock.unlock();
+        try {
+          const BatchView& view = slot.view;
+          const std::size_t b = slot.batch;
+          const std::size_t base = batch_offset[b];
           for (std::size_t r = 0; r < rule_sets.size(); ++r) {
             expr::Program& prog = w.programs[r];
             for (std::size_t start = piece.begin; start < piece.end; start += prog.max_batch()) {
@@ -285,7 +332,7 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
                 in.validity.push_back(view.validity[k] != nullptr ? view.validity[k] + start
                                                                   : nullptr);
               }
-              prog.run(in, w.result, decided[piece.view][r]);
+              prog.run(in, w.result, decided[b][r]);
               record(w.result, rows, view.values[metric_col[r]] + start, base + start, view, start,
                      id_column, static_cast<std::int64_t>(base), options.per_row_detail, out[r],
                      w.fails[r], w.alone[r], w.n_failed);
@@ -295,24 +342,82 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
               }
             }
           }
+          w.rows_binned += piece.end - piece.begin;
+          if (w.rows_binned >= kFlushRows) {  // the 32-bit bin counts must not overflow
+            std::lock_guard bins_lock(bins_mutex);
+            for (std::size_t r = 0; r < w.bins.size(); ++r) w.bins[r].flush_into(out[r].bins);
+            w.rows_binned = 0;
+          }
+          lock.lock();
+        } catch (...) {
+          lock.lock();
+          if (!eval_error) eval_error = std::current_exception();
+          stop = true;
+          wake.notify_all();
+          break;
         }
-      } catch (...) {
-        errors[t] = std::current_exception();
+        if (--slot.pieces_left == 0) {
+          free_slots.push_back(piece.slot);
+          ++slots_done;
+          wake.notify_all();
+        }
+        continue;
       }
-    };
-    const std::size_t busy = std::min(threads, pieces.size());
+      if (next_chunk < chunks.size()) {
+        const Chunk chunk = chunks[next_chunk];
+        std::ptrdiff_t si = slot_of[chunk.batch];
+        if (si < 0) {
+          if (free_slots.empty()) {
+            wake.wait(lock);
+            continue;
+          }
+          si = static_cast<std::ptrdiff_t>(free_slots.back());
+          free_slots.pop_back();
+          slot_of[chunk.batch] = si;
+          Slot& slot = slot_pool[static_cast<std::size_t>(si)];
+          slot.batch = chunk.batch;
+          slot.pieces_left = 0;
+          slot.chunks_left = 0;
+          for (std::size_t c = 0; c < names.size(); ++c)
+            slot.chunks_left += skip[chunk.batch][c] == 0;
+          data.begin_view(chunk.batch, names.size(), slot.view);
+        }
+        const std::size_t chunk_no = next_chunk++;
+        Slot& slot = slot_pool[static_cast<std::size_t>(si)];
+        lock.unlock();
+        try {
+          data.read_column(chunk.batch, column_refs[chunk.column], chunk.column, slot.view, t);
+        } catch (...) {
+          lock.lock();
+          chunk_errors[chunk_no] = std::current_exception();
+          stop = true;
+          wake.notify_all();
+          break;
+        }
+        lock.lock();
+        if (--slot.chunks_left == 0) {
+          decoded(static_cast<std::size_t>(si));
+          wake.notify_all();
+        }
+        continue;
+      }
+      wake.wait(lock);
+    }
+  };
+  if (n_batches > 0) {
     std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < busy; ++t) pool.emplace_back(work, t);
+    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
     work(0);
     for (std::thread& th : pool) th.join();
-    for (const std::exception_ptr& e : errors) {
-      if (e) std::rethrow_exception(e);
-    }
-    for (Worker& w : workers) {
-      for (std::size_t r = 0; r < w.bins.size(); ++r) w.bins[r].flush_into(out[r].bins);
-    }
-    if (last) break;
-    read_ahead.get();  // a read error surfaces here, after the batches before it
+  }
+  // The first failing chunk in file order decides the error, whatever the timing: the
+  // chunks before it were all handed out before it, and each runs to its end.
+  for (const std::exception_ptr& e : chunk_errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  if (eval_error) std::rethrow_exception(eval_error);
+  for (Worker& w : workers) {
+    for (std::size_t r = 0; r < w.bins.size(); ++r) w.bins[r].flush_into(out[r].bins);
   }
   if (options.metric_bins && n_batches == 0) {
     for (std::size_t r = 0; r < rule_sets.size(); ++r)

@@ -1,9 +1,11 @@
 // Applying rule sets to every row of a dataset, in one pass over the data: the
 // columns all rule sets need are read once per batch (projection: nothing else is
-// read), each rule set's compiled program runs over the batch. Batches are decoded and
-// evaluated on every core; each piece of rows writes its own slice of the per-row
+// read), each rule set's compiled program runs over the batch. One pool of threads
+// decodes the column chunks in file order and evaluates the decoded batches in pieces
+// of rows, with no barrier between batches; at most threads + 1 batches of the
+// projected columns are held at once. Each piece writes its own slice of the per-row
 // outputs and the per-requirement counts are integer sums, so the result is the same
-// for any thread count. A requirement that a batch's column statistics decide (always
+// for any thread count; of several damaged chunks, the first in file order is reported. A requirement that a batch's column statistics decide (always
 // or never holds, no NaN possible) is not evaluated there, and a column that only such
 // requirements read is not even read.
 #pragma once

@@ -939,6 +939,41 @@ void ParquetReader::read_row_groups(std::size_t first, std::size_t count,
   read_row_groups(first, each, out);
 }
 
+namespace {
+
+void require_supported(const Leaf& leaf, const std::string& file) {
+  if (leaf.descriptor.value_type == ValueType::unsupported) {
+    fail("parquet-unsupported-column", file, std::nullopt,
+         fmt::format("column '{}' holds {}, which this reader does not support",
+                     leaf.descriptor.name, leaf.descriptor.unsupported_reason),
+         "only flat BOOLEAN, INT32, INT64, FLOAT, DOUBLE and BYTE_ARRAY columns can be read");
+  }
+}
+
+}  // namespace
+
+void ParquetReader::reserve_workers(std::size_t n) const {
+  if (impl_->workspaces.size() < n) impl_->workspaces.resize(n);
+}
+
+void ParquetReader::read_chunk(std::size_t group, std::size_t column, Column& out,
+                               std::size_t worker) const {
+  if (group >= impl_->groups.size()) {
+    throw std::out_of_range("ParquetReader::read_chunk: no such row group");
+  }
+  if (worker >= impl_->workspaces.size()) {
+    throw std::logic_error("ParquetReader::read_chunk: worker not reserved");
+  }
+  const Leaf& leaf = impl_->leaves.at(column);
+  require_supported(leaf, impl_->files.front());
+  const GroupRef& ref = impl_->groups[group];
+  const Part& part = impl_->parts[ref.part];
+  const RowGroup& rg = part.meta.row_groups[ref.group];
+  ChunkDecoder dec(*part.source, *rg.columns[leaf.chunk_index].meta_data, leaf, rg.num_rows,
+                   impl_->options, impl_->workspaces[worker]);
+  out = dec.decode(std::move(out));  // validity empty unless it holds a NULL
+}
+
 void ParquetReader::read_row_groups(std::size_t first,
                                     std::span<const std::vector<std::size_t>> per_group,
                                     std::vector<Table>& out) const {
@@ -947,15 +982,7 @@ void ParquetReader::read_row_groups(std::size_t first,
     throw std::out_of_range("ParquetReader::read_row_groups: no such row group");
   }
   for (const auto& columns : per_group) {
-    for (std::size_t c : columns) {
-      const Leaf& leaf = impl_->leaves.at(c);
-      if (leaf.descriptor.value_type == ValueType::unsupported) {
-        fail("parquet-unsupported-column", impl_->files.front(), std::nullopt,
-             fmt::format("column '{}' holds {}, which this reader does not support",
-                         leaf.descriptor.name, leaf.descriptor.unsupported_reason),
-             "only flat BOOLEAN, INT32, INT64, FLOAT, DOUBLE and BYTE_ARRAY columns can be read");
-      }
-    }
+    for (std::size_t c : columns) require_supported(impl_->leaves.at(c), impl_->files.front());
   }
   out.resize(count);
   // Work items are (row group, column) pairs, handed out in file order.
@@ -970,21 +997,14 @@ void ParquetReader::read_row_groups(std::size_t first,
   const std::size_t items = work_items.size();
   const unsigned threads = static_cast<unsigned>(
       std::max<std::size_t>(1, std::min<std::size_t>(impl_->options.threads, items)));
-  if (impl_->workspaces.size() < threads) impl_->workspaces.resize(threads);
+  reserve_workers(threads);
   std::vector<std::exception_ptr> errors(items);
   std::atomic<std::size_t> next{0};
   const auto work = [&](unsigned t) {
     for (std::size_t i = next++; i < items; i = next++) {
       try {
         const auto [k, c] = work_items[i];
-        const GroupRef& ref = impl_->groups[first + k];
-        const Part& part = impl_->parts[ref.part];
-        const RowGroup& rg = part.meta.row_groups[ref.group];
-        const Leaf& leaf = impl_->leaves[per_group[k][c]];
-        ChunkDecoder dec(*part.source, *rg.columns[leaf.chunk_index].meta_data, leaf, rg.num_rows,
-                         impl_->options, impl_->workspaces[t]);
-        Column& col = out[k].columns[c];
-        col = dec.decode(std::move(col));  // validity empty unless it holds a NULL
+        read_chunk(first + k, per_group[k][c], out[k].columns[c], t);
       } catch (...) {
         errors[i] = std::current_exception();
       }

@@ -101,6 +101,13 @@ class ParquetReader {
   // first + k), so that a scan can leave out chunks that statistics made unnecessary.
   void read_row_groups(std::size_t first, std::span<const std::vector<std::size_t>> columns,
                        std::vector<Table>& out) const;
+  // One column chunk (row group `group`, schema column `column`) into `out`, reusing its
+  // storage, with the scratch buffers of `worker`: for a scan that schedules chunks on
+  // threads of its own. Calls with distinct workers may run concurrently, once
+  // reserve_workers(n) has made workers [0, n) (not concurrently with anything else).
+  // Throws as read_row_group.
+  void reserve_workers(std::size_t n) const;
+  void read_chunk(std::size_t group, std::size_t column, Column& out, std::size_t worker) const;
   // Every supported column.
   [[nodiscard]] Table read_row_group(std::size_t group) const;
   // Indices of the named columns; InputError `parquet-unknown-column` (with a

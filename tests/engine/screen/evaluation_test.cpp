@@ -7,15 +7,19 @@
 #include <fstream>
 #include <random>
 
+#include "engine/diag/diagnostic.hpp"
+#include "engine/io/parquet/metadata.hpp"
+#include "engine/io/parquet/thrift.hpp"
+#include "engine/io/parquet/writer.hpp"
 #include "engine/screen/metrics.hpp"
 #include "engine/screen/screening.hpp"
-#include "engine/io/parquet/writer.hpp"
 #include "tests/support/files.hpp"
 
 namespace mountscreen::screen {
 namespace {
 
-const std::string kMcLike = std::string(MOUNTSCREEN_TEST_DATA_DIR) + "/parquet/mc_like_small.parquet";
+const std::string kMcLike =
+    std::string(MOUNTSCREEN_TEST_DATA_DIR) + "/parquet/mc_like_small.parquet";
 
 using fixtures::write_text;
 
@@ -27,10 +31,15 @@ TEST(Evaluation, CountsMatchDuckDbOnTheMcLikeFixture) {
   //   quantile_cont(VDV, 0.95)                     -> 5.1669723869455995
   const auto dir = fixtures::temp_dir("eval-duckdb");
   const Dataset data = Dataset::open(kMcLike);
-  const expr::RuleSet a = load_rules(write_text(dir.string(), "a.req", "require r: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\n"), data);
-  const expr::RuleSet b = load_rules(write_text(dir.string(), "b.req", "require r: VDV > 3.0 and Gamma[1][2][3] < 0.5\n"), data);
-  const expr::RuleSet c = load_rules(
-      write_text(dir.string(), "c.req", "require r: not (EA_CG_z > 900 or Gamma[RZ][RZ][RZ] >= 0.25)\n"), data);
+  const expr::RuleSet a = load_rules(
+      write_text(dir.string(), "a.req", "require r: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\n"),
+      data);
+  const expr::RuleSet b = load_rules(
+      write_text(dir.string(), "b.req", "require r: VDV > 3.0 and Gamma[1][2][3] < 0.5\n"), data);
+  const expr::RuleSet c =
+      load_rules(write_text(dir.string(), "c.req",
+                            "require r: not (EA_CG_z > 900 or Gamma[RZ][RZ][RZ] >= 0.25)\n"),
+                 data);
   const auto rows = evaluate({&a, &b, &c}, data);
   EXPECT_EQ(count(rows[0]).included, 1525);
   EXPECT_EQ(count(rows[0]).excluded, 1475);
@@ -45,9 +54,12 @@ TEST(Evaluation, CountsMatchDuckDbOnTheMcLikeFixture) {
 TEST(Evaluation, PartitionAndConjunctionProperties) {
   const auto dir = fixtures::temp_dir("eval-props");
   const Dataset data = Dataset::open(kMcLike);
-  const expr::RuleSet a = load_rules(write_text(dir.string(), "a.req", "require a: EA_CG_z <= 400\n"), data);
-  const expr::RuleSet ab = load_rules(
-      write_text(dir.string(), "ab.req", "require a: EA_CG_z <= 400\nrequire b: Gamma[1][1][1] < 0.3\n"), data);
+  const expr::RuleSet a =
+      load_rules(write_text(dir.string(), "a.req", "require a: EA_CG_z <= 400\n"), data);
+  const expr::RuleSet ab =
+      load_rules(write_text(dir.string(), "ab.req",
+                            "require a: EA_CG_z <= 400\nrequire b: Gamma[1][1][1] < 0.3\n"),
+                 data);
   const auto rows = evaluate({&a, &ab}, data);
   for (const auto& r : rows) {
     const Counts c = count(r);
@@ -70,7 +82,8 @@ TEST(Evaluation, NullAndNanRowsAreInvalidNotExcluded) {
   const std::string csv = dir.string() + "/d.csv";
   std::ofstream(csv) << "VDV,x\n1.0,1\n2.0,\n,3\n4.0,NaN\n5.0,10\n";
   const Dataset data = Dataset::open(csv);
-  const expr::RuleSet r = load_rules(write_text(dir.string(), "r.req", "require small: x <= 5\n"), data);
+  const expr::RuleSet r =
+      load_rules(write_text(dir.string(), "r.req", "require small: x <= 5\n"), data);
   const auto rows = evaluate({&r}, data);
   const Counts c = count(rows[0]);
   EXPECT_EQ(c.total, 5);
@@ -78,7 +91,8 @@ TEST(Evaluation, NullAndNanRowsAreInvalidNotExcluded) {
   EXPECT_EQ(c.included, 1);
   EXPECT_EQ(c.excluded, 1);
   // A NaN computed from valid inputs (sqrt of a negative) is invalid too.
-  const expr::RuleSet s = load_rules(write_text(dir.string(), "s.req", "require r: sqrt(x - 2) < 100\n"), data);
+  const expr::RuleSet s =
+      load_rules(write_text(dir.string(), "s.req", "require r: sqrt(x - 2) < 100\n"), data);
   EXPECT_EQ(count(evaluate({&s}, data)[0]).invalid, 4);
   std::filesystem::remove_all(dir);
 }
@@ -89,8 +103,10 @@ TEST(Evaluation, NullAndNanRowsAreInvalidNotExcluded) {
 // chunks with min/max hold no NaN.
 std::string write_sorted_groups(const std::string& dir) {
   std::vector<io::ColumnDescriptor> schema = {
-      io::make_descriptor("id", io::ValueType::int64, false), io::make_descriptor("x", io::ValueType::float64, false),
-      io::make_descriptor("y", io::ValueType::float64, false), io::make_descriptor("z", io::ValueType::float64, false),
+      io::make_descriptor("id", io::ValueType::int64, false),
+      io::make_descriptor("x", io::ValueType::float64, false),
+      io::make_descriptor("y", io::ValueType::float64, false),
+      io::make_descriptor("z", io::ValueType::float64, false),
       io::make_descriptor("VDV", io::ValueType::float64, false)};
   io::parquet::WriterOptions wo;
   wo.row_group_rows = 1000;
@@ -113,7 +129,8 @@ std::string write_sorted_groups(const std::string& dir) {
       t.columns[1].as<double>().push_back(10.0 * group + 9.99 * u(rng));
       t.columns[2].as<double>().push_back(group == 3 && i % 97 == 0 ? std::nan("") : u(rng));
       t.columns[3].as<double>().push_back(u(rng));
-      t.columns[4].as<double>().push_back(group == 5 && i % 89 == 0 ? std::nan("") : std::exp(g(rng)));
+      t.columns[4].as<double>().push_back(group == 5 && i % 89 == 0 ? std::nan("")
+                                                                    : std::exp(g(rng)));
     }
     w.write(t);
   }
@@ -122,7 +139,8 @@ std::string write_sorted_groups(const std::string& dir) {
 }
 
 bool same_rows(const RuleSetRows& a, const RuleSetRows& b) {
-  return a.flags == b.flags && a.fails == b.fails && a.alone == b.alone && a.metric.size() == b.metric.size() &&
+  return a.flags == b.flags && a.fails == b.fails && a.alone == b.alone &&
+         a.metric.size() == b.metric.size() &&
          std::memcmp(a.metric.data(), b.metric.data(), a.metric.size() * sizeof(double)) == 0;
 }
 
@@ -130,8 +148,10 @@ TEST(Evaluation, RowGroupStatisticsSkipWorkWithoutChangingResults) {
   const auto dir = fixtures::temp_dir("eval-stats");
   const Dataset data = Dataset::open(write_sorted_groups(dir.string()));
   ASSERT_EQ(data.num_batches(), 8U);
-  const expr::RuleSet one = load_rules(write_text(dir.string(), "one.req", "require a: x <= 35\nrequire b: y < 0.7\n"), data);
-  const expr::RuleSet two = load_rules(write_text(dir.string(), "two.req", "require lo: x >= 20\nrequire m: z <= 0.5\n"), data);
+  const expr::RuleSet one = load_rules(
+      write_text(dir.string(), "one.req", "require a: x <= 35\nrequire b: y < 0.7\n"), data);
+  const expr::RuleSet two = load_rules(
+      write_text(dir.string(), "two.req", "require lo: x >= 20\nrequire m: z <= 0.5\n"), data);
 
   EvaluateOptions plain;
   plain.use_statistics = false;
@@ -162,6 +182,107 @@ TEST(Evaluation, RowGroupStatisticsSkipWorkWithoutChangingResults) {
   // the 12 VDV-NaN rows (group 5) for both.
   EXPECT_EQ(count(want[0]).invalid, 11 + 12);
   EXPECT_EQ(count(want[1]).invalid, 12);
+}
+
+bool same_bins(const MetricBins& a, const MetricBins& b) {
+  return a.scale == b.scale && a.included == b.included && a.excluded == b.excluded;
+}
+
+TEST(Evaluation, ResultsDoNotDependOnThreadsWhateverTheBinScale) {
+  // The scan hands out column chunks in file order and pieces of decoded batches to
+  // whichever thread is free, through a few batch slots: more threads than batches,
+  // as many as slots, or one must give the same rows, counts and bins. VDV has NaNs
+  // in group 5, so its chunk there has no min/max: its bin scale comes from the
+  // first batch read (the batches decoded before it wait); z has statistics
+  // everywhere, so its scale comes from the file.
+  const auto dir = fixtures::temp_dir("eval-threads");
+  const Dataset data = Dataset::open(write_sorted_groups(dir.string()));
+  ASSERT_FALSE(data.value_bounds("VDV").has_value());
+  ASSERT_TRUE(data.value_bounds("z").has_value());
+  const expr::RuleSet by_vdv = load_rules(
+      write_text(dir.string(), "v.req", "require a: x <= 35\nrequire b: y < 0.7\n"), data);
+  const expr::RuleSet by_z = load_rules(
+      write_text(dir.string(), "z.req", "metric z\nrequire lo: x >= 20 or y > 0.9\n"), data);
+  for (const expr::RuleSet* rules : {&by_vdv, &by_z}) {
+    EvaluateOptions one;
+    one.threads = 1;
+    one.metric_bins = true;
+    one.per_row_detail = true;
+    const auto want = evaluate({rules}, data, one);
+    // The bins against direct counts of the rows.
+    const Counts c = count(want[0]);
+    std::int64_t in_bins = 0, ex_bins = 0;
+    for (std::size_t b = 0; b < kMetricBins; ++b) {
+      in_bins += want[0].bins.included[b];
+      ex_bins += want[0].bins.excluded[b];
+    }
+    EXPECT_EQ(in_bins, c.included);
+    EXPECT_EQ(ex_bins, c.excluded);
+    for (const int threads : {2, 3, 4, 9, 16}) {
+      EvaluateOptions many = one;
+      many.threads = threads;
+      const auto got = evaluate({rules}, data, many);
+      EXPECT_TRUE(same_rows(got[0], want[0])) << rules->path << ", " << threads << " threads";
+      EXPECT_TRUE(same_bins(got[0].bins, want[0].bins))
+          << rules->path << ", " << threads << " threads";
+      EXPECT_EQ(got[0].ids, want[0].ids);
+      EXPECT_EQ(got[0].first_failing, want[0].first_failing);
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// [first, last) bytes of column `column`'s chunk in row group `group` of a file image.
+std::pair<std::int64_t, std::int64_t> chunk_bytes(const std::string& bytes, std::size_t group,
+                                                  std::size_t column) {
+  std::uint32_t footer_len;
+  std::memcpy(&footer_len, bytes.data() + bytes.size() - 8, 4);
+  const auto* footer =
+      reinterpret_cast<const std::uint8_t*>(bytes.data() + bytes.size() - 8 - footer_len);
+  io::parquet::CompactReader r(std::span<const std::uint8_t>(footer, footer_len), "x", 0, "footer");
+  const io::parquet::FileMetaData m = io::parquet::read_file_metadata(r);
+  const io::parquet::ColumnMetaData& cm = *m.row_groups[group].columns[column].meta_data;
+  const std::int64_t start = cm.dictionary_page_offset.value_or(cm.data_page_offset);
+  return {start, start + cm.total_compressed_size};
+}
+
+TEST(Evaluation, TheFirstDamagedChunkInFileOrderDecidesTheError) {
+  // Two damaged chunks, x in group 2 and y in group 6: whichever thread meets which
+  // first, the error is about the earlier one.
+  const auto dir = fixtures::temp_dir("eval-damaged");
+  const std::string good = write_sorted_groups(dir.string());
+  std::string bytes = fixtures::read_file(good);
+  const auto first = chunk_bytes(bytes, 2, 1), second = chunk_bytes(bytes, 6, 2);
+  for (const auto& [lo, hi] : {first, second}) {
+    // Past the page header (a damaged header would be a different error): the
+    // compressed body.
+    const std::int64_t from = lo + (hi - lo) / 4;
+    std::memset(bytes.data() + from, 0xAB, static_cast<std::size_t>(hi - from));
+  }
+  const std::string bad = write_text(dir.string(), "damaged.parquet", bytes);
+  const Dataset data = Dataset::open(bad);
+  const expr::RuleSet rules = load_rules(
+      write_text(dir.string(), "r.req", "require a: x <= 35\nrequire b: y < 0.7\n"), data);
+  for (const int threads : {1, 2, 3, 8}) {
+    EvaluateOptions o;
+    o.threads = threads;
+    o.use_statistics = false;  // read every chunk
+    try {
+      (void)evaluate({&rules}, data, o);
+      ADD_FAILURE() << "no error with " << threads << " threads";
+    } catch (const InputError& e) {
+      ASSERT_FALSE(e.diagnostics().empty());
+      const Diagnostic& d = e.diagnostics().items().front();
+      EXPECT_EQ(d.span.file, bad);
+      ASSERT_TRUE(d.span.byte_offset.has_value()) << threads << " threads";
+      const auto at = static_cast<std::int64_t>(*d.span.byte_offset);
+      EXPECT_TRUE(at >= first.first && at < first.second)
+          << threads << " threads: byte " << at << ", not in the chunk at [" << first.first << ", "
+          << first.second << ")";
+      EXPECT_NE(d.message.find("'x'"), std::string::npos) << d.message;
+    }
+  }
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
