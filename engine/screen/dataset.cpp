@@ -164,12 +164,21 @@ void Dataset::begin_view(std::size_t b, std::size_t columns, BatchView& view) co
   view.values.assign(columns, nullptr);
   view.validity.assign(columns, nullptr);
   view.storage.resize(columns);
+  view.doubles.resize(columns);
   view.converted.resize(columns);
 }
 
 void Dataset::read_column(std::size_t b, std::size_t column, std::size_t k, BatchView& view,
                           std::size_t worker) const {
   if (impl_->parquet) {
+    if (impl_->parquet->schema()[column].value_type == io::ValueType::float64) {
+      // Straight into the view's buffer, NaN already in NULL rows.
+      io::parquet::DoubleChunk& chunk = view.doubles[k];
+      impl_->parquet->read_double_chunk(b, column, chunk, worker);
+      view.values[k] = chunk.values();
+      view.validity[k] = chunk.validity().empty() ? nullptr : chunk.validity().data();
+      return;
+    }
     impl_->parquet->read_chunk(b, column, view.storage[k], worker);
     point_at(view, k, &view.storage[k]);
   } else {

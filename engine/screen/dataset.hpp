@@ -11,6 +11,7 @@
 
 #include "engine/expr/binder.hpp"
 #include "engine/expr/ranges.hpp"
+#include "engine/io/parquet/reader.hpp"
 #include "engine/io/table.hpp"
 
 namespace mountscreen::screen {
@@ -32,6 +33,7 @@ struct BatchView {
   std::vector<const std::uint8_t*> validity;
 
   std::vector<io::Column> storage;             // per requested column: its decoded chunk
+  std::vector<io::parquet::DoubleChunk> doubles;  // per requested column: a DOUBLE one's
   std::vector<std::vector<double>> converted;  // non-DOUBLE columns as doubles
 };
 

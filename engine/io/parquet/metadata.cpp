@@ -1,7 +1,7 @@
 #include "engine/io/parquet/metadata.hpp"
 
-#include <algorithm>
 #include <fmt/format.h>
+#include <algorithm>
 
 namespace mountscreen::io::parquet {
 
@@ -91,7 +91,8 @@ void list(CompactReader& r, const FieldHeader& h, CType element, F&& each) {
 // footer of a wide file holds thousands of column chunks, and growing the vector
 // moved each of them several times.
 template <class T, class F>
-void list_into(CompactReader& r, const FieldHeader& h, CType element, std::vector<T>& out, F&& read_one) {
+void list_into(CompactReader& r, const FieldHeader& h, CType element, std::vector<T>& out,
+               F&& read_one) {
   r.expect(h, CType::list);
   const ListHeader l = r.read_list_header();
   if (l.size > 0 && l.element != element) r.fail("list of unexpected element type");
@@ -264,7 +265,8 @@ ColumnMetaData read_column_meta(CompactReader& r) {
         list_into(r, h, CType::i32, m.encodings, [&] { return r.read_i32(); });
         return true;
       case 3:
-        list_into(r, h, CType::binary, m.path_in_schema, [&] { return std::string(r.read_binary()); });
+        list_into(r, h, CType::binary, m.path_in_schema,
+                  [&] { return std::string(r.read_binary()); });
         return true;
       case 4:
         m.codec = i32(r, h);
@@ -628,6 +630,18 @@ void write_page_header(CompactWriter& w, const PageHeader& h) {
     w.struct_begin();
     w.field_i32(1, h.dictionary->num_values);
     w.field_i32(2, h.dictionary->encoding);
+    w.struct_end();
+  }
+  if (h.data_v2) {
+    w.field(8, CType::structure);
+    w.struct_begin();
+    w.field_i32(1, h.data_v2->num_values);
+    w.field_i32(2, h.data_v2->num_nulls);
+    w.field_i32(3, h.data_v2->num_rows);
+    w.field_i32(4, h.data_v2->encoding);
+    w.field_i32(5, h.data_v2->definition_levels_byte_length);
+    w.field_i32(6, h.data_v2->repetition_levels_byte_length);
+    w.field_bool(7, h.data_v2->is_compressed);
     w.struct_end();
   }
   w.struct_end();

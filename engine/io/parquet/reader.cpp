@@ -12,6 +12,7 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <thread>
 
@@ -381,6 +382,13 @@ class ChunkDecoder {
 
   // Decodes the chunk into `reuse`, whose vectors' capacity is kept.
   Column decode(Column reuse = {});
+  // DOUBLE values go to `allocate(rows)` (called once the row count is checked)
+  // instead of the Column's vector, with `headroom` writable bytes before it: for
+  // read_double_chunk. The returned Column then carries only the validity.
+  void decode_into(std::function<std::uint8_t*(std::size_t rows)> allocate, std::size_t headroom) {
+    allocate_ = std::move(allocate);
+    headroom_ = headroom;
+  }
 
  private:
   [[noreturn]] void page_fail(const std::string& code, const std::string& message) const {
@@ -396,6 +404,12 @@ class ChunkDecoder {
   void data_page(std::span<const std::uint8_t> values, std::span<const std::uint8_t> levels,
                  bool levels_prefixed, std::size_t n, int encoding);
   void indices(std::span<const std::uint8_t> data, std::size_t n, std::size_t dict_size);
+  bool direct_page(std::span<const std::uint8_t> in, std::size_t out_size, std::size_t n,
+                   int encoding, bool prefixed, std::span<const std::uint8_t> levels);
+  template <class T>
+  T* values_base(std::vector<T>& v) {
+    return direct_ != nullptr ? reinterpret_cast<T*>(direct_) : v.data();
+  }
   void require_dictionary() const {
     if (!have_dict_)
       page_fail("parquet-missing-dictionary", "a dictionary-encoded page has no dictionary");
@@ -412,6 +426,9 @@ class ChunkDecoder {
   bool have_dict_ = false;
   ColumnValues dict_;
   Workspace& ws_;
+  std::function<std::uint8_t*(std::size_t)> allocate_;  // see decode_into
+  std::uint8_t* direct_ = nullptr;
+  std::size_t headroom_ = 0;
 };
 
 void ChunkDecoder::indices(std::span<const std::uint8_t> data, std::size_t n,
@@ -617,7 +634,7 @@ void ChunkDecoder::data_page(std::span<const std::uint8_t> values,
           }
         } else {
           using T = typename V::value_type;
-          T* dst = out.data() + row_;
+          T* dst = values_base(out) + row_;
           decode_values<T>(values, encoding, present, dst);
           if (present != n) {
             // Spread the dense values to their rows, back to front (in place).
@@ -632,6 +649,104 @@ void ChunkDecoder::data_page(std::span<const std::uint8_t> values,
       },
       column_.values);
   row_ += n;
+}
+
+// A compressed PLAIN page of fixed-width values without NULLs decompresses straight
+// to its rows, not into a page buffer to be copied from: the page's definition levels
+// (a v1 page starts with them) land in the few bytes before the rows, saved and put
+// back around the call, which are either rows of an earlier page or the caller's
+// headroom. Whether a page qualifies shows in its size: with every value present
+// its levels are one run whose length is known, so the size must be exactly that
+// prefix plus n values; anything else (NULLs, other level encodings) takes the
+// general path, as does a page whose levels, once read, say otherwise.
+bool ChunkDecoder::direct_page(std::span<const std::uint8_t> in, std::size_t out_size,
+                               std::size_t n, int encoding, bool prefixed,
+                               std::span<const std::uint8_t> levels) {
+  if (meta_.codec == 0 || static_cast<Encoding>(encoding) != Encoding::plain) return false;
+  if (n > rows_ - row_) return false;  // the general path reports it
+  std::size_t width = 0;
+  std::uint8_t* base = nullptr;
+  std::visit(
+      [&](auto& v) {
+        using V = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<V, std::vector<double>> ||
+                      std::is_same_v<V, std::vector<float>> ||
+                      std::is_same_v<V, std::vector<std::int64_t>> ||
+                      std::is_same_v<V, std::vector<std::int32_t>>) {
+          width = sizeof(typename V::value_type);
+          base = reinterpret_cast<std::uint8_t*>(values_base(v));
+        }
+      },
+      column_.values);
+  if (width == 0) return false;
+  const bool optional = leaf_.max_definition_level > 0;
+  const int level_width = bit_width_of(static_cast<std::uint64_t>(leaf_.max_definition_level));
+  // The levels of n present values as one RLE run: varint(n << 1), then the level in
+  // ceil(width / 8) bytes; a v1 page prefixes them with their 4-byte length.
+  std::size_t prefix = 0;
+  if (prefixed && optional) {
+    std::size_t varint = 1;
+    for (std::uint64_t h = static_cast<std::uint64_t>(n) << 1; h >= 0x80; h >>= 7) ++varint;
+    prefix = 4 + varint + static_cast<std::size_t>((level_width + 7) / 8);
+  }
+  if (n > (std::numeric_limits<std::size_t>::max() - prefix) / width ||
+      out_size != prefix + n * width) {
+    return false;
+  }
+  constexpr std::size_t kMaxPrefix = 16;
+  std::uint8_t* dst = base + row_ * width;
+  const std::size_t room = row_ * width + (direct_ != nullptr ? headroom_ : 0);
+  if (prefix > kMaxPrefix || prefix > room) return false;
+  std::uint8_t saved[kMaxPrefix], head[kMaxPrefix];
+  std::memcpy(saved, dst - prefix, prefix);
+  try {
+    ws_.decompressor.run(meta_.codec, in, std::span<std::uint8_t>(dst - prefix, out_size));
+  } catch (const CodecError& e) {
+    std::memcpy(dst - prefix, saved, prefix);
+    page_fail("parquet-bad-compressed-data", e.what());
+  }
+  std::memcpy(head, dst - prefix, prefix);
+  std::memcpy(dst - prefix, saved, prefix);
+  if (optional) {
+    std::span<const std::uint8_t> lv = levels;
+    bool as_predicted = true;
+    if (prefixed) {
+      std::uint32_t len;
+      std::memcpy(&len, head, 4);
+      as_predicted = len == prefix - 4;
+      lv = std::span<const std::uint8_t>(head + 4, prefix - 4);
+    }
+    // Every level must be the maximum (a present value).
+    if (as_predicted) {
+      RleDecoder dec(lv, level_width);
+      ws_.levels.resize(4096);
+      const auto maxdef = static_cast<std::uint32_t>(leaf_.max_definition_level);
+      for (std::size_t i = 0; i < n && as_predicted;) {
+        bool repeated = false;
+        std::uint32_t level = 0;
+        const std::size_t k = dec.next_values(ws_.levels.data(), std::min<std::size_t>(n - i, 4096),
+                                              &repeated, &level);
+        if (repeated) {
+          as_predicted = level == maxdef;
+        } else {
+          for (std::size_t j = 0; j < k; ++j) as_predicted &= ws_.levels[j] == maxdef;
+        }
+        i += k;
+      }
+    }
+    if (!as_predicted) {
+      // Not the layout the size suggested: the page as decompressed, through the
+      // general path.
+      ws_.scratch.resize(out_size);
+      std::memcpy(ws_.scratch.data(), head, prefix);
+      std::memcpy(ws_.scratch.data() + prefix, dst, n * width);
+      const std::span<const std::uint8_t> page(ws_.scratch);
+      data_page(page, prefixed ? page : levels, prefixed, n, encoding);
+      return true;
+    }
+  }
+  row_ += n;
+  return true;
 }
 
 Column ChunkDecoder::decode(Column reuse) {
@@ -703,8 +818,12 @@ Column ChunkDecoder::decode(Column reuse) {
         using V = std::decay_t<decltype(v)>;
         if constexpr (std::is_same_v<V, StringVector>) {
           v.reserve(rows_, 0);
-        } else {
+        } else if (!allocate_) {
           v.resize(rows_);
+        } else if constexpr (std::is_same_v<V, std::vector<double>>) {
+          direct_ = allocate_(rows_);
+        } else {
+          throw std::logic_error("ChunkDecoder::decode_into: only for DOUBLE columns");
         }
       },
       column_.values);
@@ -773,9 +892,11 @@ Column ChunkDecoder::decode(Column reuse) {
                     fmt::format("definition levels encoded {} (only RLE is supported)",
                                 encoding_name(ph.data->definition_level_encoding)));
         }
-        const auto data = decompress_to(body, usize);
-        data_page(data, data, true, static_cast<std::size_t>(ph.data->num_values),
-                  ph.data->encoding);
+        const auto n = static_cast<std::size_t>(ph.data->num_values);
+        if (!direct_page(body, usize, n, ph.data->encoding, true, {})) {
+          const auto data = decompress_to(body, usize);
+          data_page(data, data, true, n, ph.data->encoding);
+        }
       } else {
         if (!ph.data_v2) page_fail("parquet-corrupt-page", "a V2 data page lacks its header");
         const DataPageHeaderV2& h = *ph.data_v2;
@@ -794,10 +915,12 @@ Column ChunkDecoder::decode(Column reuse) {
         const auto levels = body.subspan(static_cast<std::size_t>(h.repetition_levels_byte_length),
                                          static_cast<std::size_t>(h.definition_levels_byte_length));
         std::span<const std::uint8_t> values = body.subspan(lv);
+        const auto n = static_cast<std::size_t>(h.num_values);
         if (h.is_compressed && meta_.codec != 0) {
+          if (direct_page(values, usize - lv, n, h.encoding, false, levels)) continue;
           values = decompress_to(values, usize - lv);
         }
-        data_page(values, levels, false, static_cast<std::size_t>(h.num_values), h.encoding);
+        data_page(values, levels, false, n, h.encoding);
       }
     } catch (const DecodeError& e) {
       page_fail("parquet-corrupt-page", e.what());
@@ -825,6 +948,22 @@ struct ParquetReader::Impl {
   std::vector<std::vector<ChunkInfo>> chunks;  // [group][column]
   std::int64_t num_rows = 0;
   mutable std::vector<Workspace> workspaces;  // one per decoding thread
+
+  // The decoder of one chunk for read_chunk and read_double_chunk, after their checks.
+  ChunkDecoder decoder(std::size_t group, const Leaf& leaf, std::size_t worker,
+                       const char* caller) const {
+    if (group >= groups.size()) {
+      throw std::out_of_range(fmt::format("ParquetReader::{}: no such row group", caller));
+    }
+    if (worker >= workspaces.size()) {
+      throw std::logic_error(fmt::format("ParquetReader::{}: worker not reserved", caller));
+    }
+    const GroupRef& ref = groups[group];
+    const Part& part = parts[ref.part];
+    const RowGroup& rg = part.meta.row_groups[ref.group];
+    return ChunkDecoder(*part.source, *rg.columns[leaf.chunk_index].meta_data, leaf, rg.num_rows,
+                        options, workspaces[worker]);
+  }
 
   void add_part(std::shared_ptr<const Source> src) {
     Part p{src, read_footer(*src)};
@@ -958,20 +1097,34 @@ void ParquetReader::reserve_workers(std::size_t n) const {
 
 void ParquetReader::read_chunk(std::size_t group, std::size_t column, Column& out,
                                std::size_t worker) const {
-  if (group >= impl_->groups.size()) {
-    throw std::out_of_range("ParquetReader::read_chunk: no such row group");
-  }
-  if (worker >= impl_->workspaces.size()) {
-    throw std::logic_error("ParquetReader::read_chunk: worker not reserved");
-  }
   const Leaf& leaf = impl_->leaves.at(column);
   require_supported(leaf, impl_->files.front());
-  const GroupRef& ref = impl_->groups[group];
-  const Part& part = impl_->parts[ref.part];
-  const RowGroup& rg = part.meta.row_groups[ref.group];
-  ChunkDecoder dec(*part.source, *rg.columns[leaf.chunk_index].meta_data, leaf, rg.num_rows,
-                   impl_->options, impl_->workspaces[worker]);
+  ChunkDecoder dec = impl_->decoder(group, leaf, worker, "read_chunk");
   out = dec.decode(std::move(out));  // validity empty unless it holds a NULL
+}
+
+std::uint8_t* DoubleChunk::allocate(std::size_t rows) {
+  if (rows > capacity_) {
+    buffer_ = std::make_unique_for_overwrite<double[]>(kHeadroom + rows);
+    capacity_ = rows;
+  }
+  rows_ = rows;
+  return reinterpret_cast<std::uint8_t*>(buffer_.get() + kHeadroom);
+}
+
+void ParquetReader::read_double_chunk(std::size_t group, std::size_t column, DoubleChunk& out,
+                                      std::size_t worker) const {
+  const Leaf& leaf = impl_->leaves.at(column);
+  if (leaf.descriptor.value_type != ValueType::float64) {
+    throw std::logic_error("ParquetReader::read_double_chunk: not a DOUBLE column");
+  }
+  ChunkDecoder dec = impl_->decoder(group, leaf, worker, "read_double_chunk");
+  out.rows_ = 0;
+  dec.decode_into([&out](std::size_t rows) { return out.allocate(rows); },
+                  DoubleChunk::kHeadroom * sizeof(double));
+  Column validity;
+  validity.validity = std::move(out.validity_);
+  out.validity_ = std::move(dec.decode(std::move(validity)).validity);
 }
 
 void ParquetReader::read_row_groups(std::size_t first,

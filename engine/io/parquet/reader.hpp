@@ -64,6 +64,27 @@ struct KeyValueEntry {
   std::optional<std::string> value;
 };
 
+// A DOUBLE column chunk as a scan reads it: `size()` values (NaN in NULL rows) and
+// their validity (empty: no NULL), decoded into storage with room before the values,
+// so that compressed PLAIN pages decompress straight to their rows instead of into a
+// page buffer copied from (see reader.cpp). Reused from chunk to chunk: its storage
+// is only allocated when a chunk is larger than any before, and never zeroed. The
+// pointers stay valid until it is read into again.
+class DoubleChunk {
+ public:
+  [[nodiscard]] const double* values() const { return buffer_.get() + kHeadroom; }
+  [[nodiscard]] const std::vector<std::uint8_t>& validity() const { return validity_; }
+  [[nodiscard]] std::size_t size() const { return rows_; }
+
+ private:
+  friend class ParquetReader;
+  static constexpr std::size_t kHeadroom = 8;  // doubles: 64 bytes before the values
+  std::uint8_t* allocate(std::size_t rows);
+  std::unique_ptr<double[]> buffer_ = std::make_unique_for_overwrite<double[]>(kHeadroom);
+  std::size_t capacity_ = 0, rows_ = 0;  // values, not counting the headroom
+  std::vector<std::uint8_t> validity_;
+};
+
 class ParquetReader {
  public:
   // Opens a file or a directory of part files; throws InputError on bad input.
@@ -108,6 +129,9 @@ class ParquetReader {
   // Throws as read_row_group.
   void reserve_workers(std::size_t n) const;
   void read_chunk(std::size_t group, std::size_t column, Column& out, std::size_t worker) const;
+  // The same for a DOUBLE column (std::logic_error for another type), into a DoubleChunk.
+  void read_double_chunk(std::size_t group, std::size_t column, DoubleChunk& out,
+                         std::size_t worker) const;
   // Every supported column.
   [[nodiscard]] Table read_row_group(std::size_t group) const;
   // Indices of the named columns; InputError `parquet-unknown-column` (with a

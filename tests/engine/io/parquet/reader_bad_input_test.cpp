@@ -5,16 +5,18 @@
 // exactly one thing.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <random>
 
+#include "engine/io/parquet/codec.hpp"
 #include "engine/io/parquet/encoding.hpp"
 #include "engine/io/parquet/metadata.hpp"
 #include "engine/io/parquet/reader.hpp"
 #include "engine/io/parquet/thrift.hpp"
-#include "tests/support/run.hpp"
 #include "tests/engine/io/io_test_support.hpp"
+#include "tests/support/run.hpp"
 
 namespace mountscreen::io::parquet {
 namespace {
@@ -57,7 +59,7 @@ std::string page(PageHeader h, const std::string& body) {
 // A file of one REQUIRED DOUBLE column "x" with `rows` rows, made of `pages`
 // (already serialised), with the given codec.
 std::string craft(const std::string& pages, std::int64_t rows, int codec, bool has_dict = false,
-                  PhysicalType type = PhysicalType::float64) {
+                  PhysicalType type = PhysicalType::float64, bool optional = false) {
   std::string file = "PAR1" + pages;
   FileMetaData m;
   m.version = 1;
@@ -67,7 +69,7 @@ std::string craft(const std::string& pages, std::int64_t rows, int codec, bool h
   SchemaElement x;
   x.name = "x";
   x.type = static_cast<int>(type);
-  x.repetition = 0;
+  x.repetition = optional ? 1 : 0;
   m.schema = {root, x};
   m.num_rows = rows;
   ColumnMetaData cm;
@@ -120,6 +122,173 @@ TEST(BadInput, CraftedFileIsValidToBeginWith) {
   const auto r = ParquetReader::open(dir.file("ok.parquet"));
   const Table t = r.read_row_group(0);
   EXPECT_EQ(t.columns[0].as<double>(), (std::vector<double>{1.5, -2.0}));
+}
+
+// ---- compressed PLAIN pages decompressed straight to their rows ----
+// (ChunkDecoder::direct_page: the page's level prefix lands in the bytes before its
+// rows, which are saved and put back; pages whose size does not match the prediction,
+// or whose levels turn out otherwise, take the general path.)
+
+std::string zstd(const std::string& body) {
+  std::string out;
+  compress(Codec::zstd, std::span(reinterpret_cast<const std::uint8_t*>(body.data()), body.size()),
+           out, 3);
+  return out;
+}
+
+std::string le32(std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); }
+
+// `n` values from `first` on, step 0.5.
+std::vector<double> ramp(double first, std::size_t n) {
+  std::vector<double> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = first + 0.5 * static_cast<double>(i);
+  return v;
+}
+
+std::string bytes_of(const std::vector<double>& v) {
+  return std::string(reinterpret_cast<const char*>(v.data()), v.size() * 8);
+}
+
+// A zstd v1 data page of an OPTIONAL column: `levels` (RLE/bit-packed, without the
+// length prefix), then `values`, then `tail` (bytes a reader must ignore).
+std::string v1_page(std::int32_t n, const std::string& levels, const std::string& values,
+                    const std::string& tail = {}) {
+  const std::string body = le32(static_cast<std::uint32_t>(levels.size())) + levels + values + tail;
+  const std::string packed = zstd(body);
+  return page(data_header(n, 0, packed.size(), body.size()), packed);
+}
+
+// n levels of 1 (present) as one RLE run: varint(n << 1), the level byte.
+std::string present_run(std::uint32_t n) {
+  std::string s;
+  for (std::uint64_t h = std::uint64_t{n} << 1;; h >>= 7) {
+    s.push_back(static_cast<char>((h & 0x7f) | (h >= 0x80 ? 0x80 : 0)));
+    if (h < 0x80) break;
+  }
+  return s + '\x01';
+}
+
+// The file read both ways: as a Column (read_row_group) and as a DoubleChunk, which
+// has headroom, so that even a first page decompresses in place. Returns the values
+// and validity of each.
+struct ReadBoth {
+  std::vector<double> column, chunk;
+  std::vector<std::uint8_t> column_valid, chunk_valid;
+};
+ReadBoth read_both(const std::string& bytes) {
+  test::TempDir dir;
+  const std::string path = dir.file("x.parquet");
+  test::write_file(path, bytes);
+  const auto r = ParquetReader::open(path);
+  ReadBoth out;
+  const Table t = r.read_row_group(0);
+  out.column = t.columns[0].as<double>();
+  out.column_valid = t.columns[0].validity;
+  r.reserve_workers(1);
+  DoubleChunk c;
+  for (int again = 0; again < 2; ++again) {  // the second read reuses the storage
+    r.read_double_chunk(0, 0, c, 0);
+    out.chunk.assign(c.values(), c.values() + c.size());
+    out.chunk_valid = c.validity();
+  }
+  return out;
+}
+
+void expect_same_doubles(const std::vector<double>& got, const std::vector<double>& want,
+                         const char* what) {
+  ASSERT_EQ(got.size(), want.size()) << what;
+  for (std::size_t i = 0; i < want.size(); ++i) {
+    if (std::isnan(want[i])) {
+      EXPECT_TRUE(std::isnan(got[i])) << what << " row " << i;
+    } else {
+      EXPECT_EQ(got[i], want[i]) << what << " row " << i;
+    }
+  }
+}
+
+TEST(DirectPages, OptionalV1PagesKeepTheRowsBeforeThem) {
+  // Three pages, 5 + 300 + 7 values, every one present: each later page's level
+  // prefix is decompressed over the last bytes of the page before, which must be
+  // put back. 5 and 7 present levels are bit-packed by rle_encode (the same size as
+  // a run), 300 are one run.
+  std::string pages;
+  std::vector<double> want;
+  std::size_t at = 0;
+  for (const std::uint32_t n : {5U, 300U, 7U}) {
+    const std::vector<double> v = ramp(1000.0 * static_cast<double>(at), n);
+    std::string levels;
+    rle_encode(std::vector<std::uint32_t>(n, 1), 1, levels);
+    pages += v1_page(static_cast<std::int32_t>(n), levels, bytes_of(v));
+    want.insert(want.end(), v.begin(), v.end());
+    at += n;
+  }
+  const ReadBoth got =
+      read_both(craft(pages, static_cast<std::int64_t>(at), static_cast<int>(Codec::zstd), false,
+                      PhysicalType::float64, true));
+  expect_same_doubles(got.column, want, "column");
+  expect_same_doubles(got.chunk, want, "chunk");
+  EXPECT_TRUE(got.column_valid.empty());
+  EXPECT_TRUE(got.chunk_valid.empty());
+}
+
+TEST(DirectPages, LevelsLaidOutOtherwiseTakeTheGeneralPath) {
+  // Both pages have exactly the size of 8 present values behind one RLE run
+  // (4 + 2 + 64 bytes), but hold a NULL in row 0:
+  //  (a) levels of 10 bytes (bit-packed, then 8 bytes of padding inside their length),
+  //      7 values;
+  //  (b) levels of the predicted 2 bytes, bit-packed with a 0 first, 7 values and 8
+  //      bytes after them.
+  const std::string packed_null_first = std::string("\x03", 1) + '\xfe';
+  const std::vector<double> seven = ramp(-3.0, 7);
+  std::vector<double> want{std::nan("")};
+  want.insert(want.end(), seven.begin(), seven.end());
+  const std::string pad(8, '\x5a');
+  for (const std::string& p : {v1_page(8, packed_null_first + pad, bytes_of(seven)),
+                               v1_page(8, packed_null_first, bytes_of(seven), pad)}) {
+    const ReadBoth got =
+        read_both(craft(p, 8, static_cast<int>(Codec::zstd), false, PhysicalType::float64, true));
+    const std::vector<std::uint8_t> valid{0, 1, 1, 1, 1, 1, 1, 1};
+    expect_same_doubles(got.column, want, "column");
+    expect_same_doubles(got.chunk, want, "chunk");
+    EXPECT_EQ(got.column_valid, valid);
+    EXPECT_EQ(got.chunk_valid, valid);
+  }
+}
+
+TEST(DirectPages, V2AndRequiredPages) {
+  // A v2 page keeps its levels outside the compressed values; a REQUIRED column has
+  // none: both decompress straight to their rows, first page included.
+  const std::vector<double> a = ramp(0.25, 40), b = ramp(99.0, 9);
+  std::vector<double> want = a;
+  want.insert(want.end(), b.begin(), b.end());
+  std::string v2;
+  for (const auto* v : {&a, &b}) {
+    const std::string levels = present_run(static_cast<std::uint32_t>(v->size()));
+    const std::string packed = zstd(bytes_of(*v));
+    PageHeader h;
+    h.type = static_cast<int>(PageType::data_page_v2);
+    h.uncompressed_page_size = static_cast<std::int32_t>(levels.size() + v->size() * 8);
+    h.compressed_page_size = static_cast<std::int32_t>(levels.size() + packed.size());
+    DataPageHeaderV2 d;
+    d.num_values = d.num_rows = static_cast<std::int32_t>(v->size());
+    d.definition_levels_byte_length = static_cast<std::int32_t>(levels.size());
+    h.data_v2 = d;
+    v2 += page(h, levels + packed);
+  }
+  const ReadBoth got2 =
+      read_both(craft(v2, 49, static_cast<int>(Codec::zstd), false, PhysicalType::float64, true));
+  expect_same_doubles(got2.column, want, "v2 column");
+  expect_same_doubles(got2.chunk, want, "v2 chunk");
+
+  std::string required;
+  for (const auto* v : {&a, &b}) {
+    const std::string packed = zstd(bytes_of(*v));
+    required += page(
+        data_header(static_cast<std::int32_t>(v->size()), 0, packed.size(), v->size() * 8), packed);
+  }
+  const ReadBoth got1 = read_both(craft(required, 49, static_cast<int>(Codec::zstd)));
+  expect_same_doubles(got1.column, want, "required column");
+  expect_same_doubles(got1.chunk, want, "required chunk");
 }
 
 TEST(BadInput, TruncatedFiles) {
