@@ -37,6 +37,23 @@ add_custom_command(
   COMMENT "Compiling the report's Vega-Lite charts to Vega"
   VERBATIM)
 
+# The scatterplots' point cloud painter (cloud.wat), assembled with the pinned wabt.
+set(REPORT_WABT ${REPORT_WEB_DIR}/wabt/index.js)
+if(NOT EXISTS ${REPORT_WABT})
+  message(FATAL_ERROR
+    "mountscreen_report: ${REPORT_WABT} is missing.\n"
+    "The report's point cloud painter is assembled with the pinned wabt; install it with\n"
+    "  bash scripts/install-report-web.sh\n"
+    "then configure again.")
+endif()
+set(REPORT_KERNEL_B64 ${CMAKE_CURRENT_BINARY_DIR}/cloud.wasm.b64)
+add_custom_command(
+  OUTPUT ${REPORT_KERNEL_B64}
+  COMMAND ${MOUNTSCREEN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/compile_kernel.mjs ${REPORT_KERNEL_B64}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/compile_kernel.mjs ${CMAKE_CURRENT_SOURCE_DIR}/cloud.wat ${REPORT_WABT}
+  COMMENT "Assembling the report's point cloud painter (WebAssembly)"
+  VERBATIM)
+
 # OUT.cpp defining the function FUNCTION of report_assets.hpp over the files INPUTS.
 function(report_embed out function comment)
   add_custom_command(
@@ -64,8 +81,10 @@ set(REPORT_ASSETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/report_assets.cpp)
 set(REPORT_CHARTS_CPP ${CMAKE_CURRENT_BINARY_DIR}/report_charts.cpp)
 report_embed(${REPORT_ASSETS_CPP} scripts "Embedding the Vega libraries into the report" ${REPORT_JS_ASCII})
 report_embed(${REPORT_CHARTS_CPP} chart_templates "Embedding the compiled charts into the report" ${REPORT_CHARTS_JSON})
+set(REPORT_KERNEL_CPP ${CMAKE_CURRENT_BINARY_DIR}/report_kernel.cpp)
+report_embed(${REPORT_KERNEL_CPP} cloud_kernel "Embedding the point cloud painter into the report" ${REPORT_KERNEL_B64})
 
-add_library(mountscreen_report report.cpp report_page.cpp ${REPORT_ASSETS_CPP} ${REPORT_CHARTS_CPP})
+add_library(mountscreen_report report.cpp report_page.cpp ${REPORT_ASSETS_CPP} ${REPORT_CHARTS_CPP} ${REPORT_KERNEL_CPP})
 target_include_directories(mountscreen_report PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mountscreen_report
   PUBLIC mountscreen_screen

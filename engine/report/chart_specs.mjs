@@ -45,8 +45,22 @@ export const histogram = {
 // Scatterplot of a rule set's sample in one plane (Figures 5-6): points coloured by the
 // metric, included circles and excluded crosses (the legend selects one), the
 // requirements' boundaries in red with their labels; drag to pan, wheel to zoom.
-// Datasets: points {x, y, v, setup}; boundaries {x, y, key, requirement}; labels
-// {x, y, text} (placed by the page script, in data units).
+//
+// The points are not Vega marks: 20 000 symbol items cost Vega most of a second to
+// encode, bound and draw when a report opens (docs/report.md, "Size and speed"). They
+// are one image item over the plot area (layer "cloud") whose picture is a canvas the
+// page script paints from the sample (report_page.cpp, mountscreenCloud): an
+// expression function of the x, y and colour scales' domains and ranges and of the
+// legend selection, so Vega calls it again whenever a zoom, a pan or a legend click
+// changes one of them. compile_charts.mjs moves the mark's `url` to the channel
+// `image` (Vega draws an image item's `image`, a canvas, when it has no url; its SVG
+// export writes that canvas as a PNG data URL). The point layer stays, with no rows:
+// it makes the colour bar and the circle/cross legend, carries the zoom and the legend
+// selection, and says how a point looks; `usermeta.cloud` gives the page the same
+// sizes and opacities, so both are written once, here.
+// Datasets: cloud {cloud: element id} (one row); points (no rows); boundaries {x, y,
+// key, requirement}; labels {x, y, text} (placed by the page script, in data units).
+const point = {included: {shape: 'circle', size: 12}, excluded: {shape: 'cross', size: 22}, opacity: 0.8, faded: 0.04};
 export const scatter = {
   $schema: 'https://vega.github.io/schema/vega-lite/v5.json',
   width: 520,
@@ -54,23 +68,27 @@ export const scatter = {
   params: [{name: 'x_domain', value: '@x_domain@'}, {name: 'y_domain', value: '@y_domain@'},
            {name: 'v_domain', value: '@v_domain@'}],
   title: {text: '@title@', subtitle: '@subtitle@'},
+  usermeta: {cloud: point},
   layer: [
+    // domain('color') is an argument so that the colour scale is up to date when the
+    // function reads it; data('pick_store') is the legend selection.
+    {name: 'cloud', data: {name: 'cloud'},
+     mark: {type: 'image', aspect: false, tooltip: {expr: 'datum'},
+            url: {expr: "mountscreenCloud(datum.cloud, domain('x'), domain('y'), range('x'), range('y'), domain('color'), data('pick_store'))"}},
+     encoding: {x: {value: 0}, x2: {value: 'width'}, y: {value: 0}, y2: {value: 'height'}}},
     {data: {name: 'points'},
      params: [{name: 'zoom', select: 'interval', bind: 'scales'},
               {name: 'pick', select: {type: 'point', fields: ['setup']}, bind: 'legend'}],
-     // The tooltip is the point's datum, formatted by the page on hover (the page
-     // script's pointTooltip): formatting three numbers for each of 20 000 points when
-     // the chart is drawn was a tenth of its time.
-     mark: {type: 'point', filled: true, opacity: 0.8, tooltip: {expr: 'datum'}},
+     mark: {type: 'point', filled: true, opacity: point.opacity},
      encoding: {
        x: {field: 'x', type: 'quantitative', title: '@x@', scale: {domain: {expr: 'x_domain'}, nice: false, zero: false}},
        y: {field: 'y', type: 'quantitative', title: '@y@', scale: {domain: {expr: 'y_domain'}, nice: false, zero: false}},
        color: {field: 'v', type: 'quantitative', title: '@metric@',
                scale: {scheme: 'viridis', domain: {expr: 'v_domain'}, clamp: true}, legend: {gradientLength: 260}},
        shape: {field: 'setup', type: 'nominal', title: null,
-               scale: {domain: ['included', 'excluded'], range: ['circle', 'cross']}},
-       size: {condition: {test: "datum.setup === 'excluded'", value: 22}, value: 12},
-       opacity: {condition: {param: 'pick', value: 0.8}, value: 0.04}}},
+               scale: {domain: ['included', 'excluded'], range: [point.included.shape, point.excluded.shape]}},
+       size: {condition: {test: "datum.setup === 'excluded'", value: point.excluded.size}, value: point.included.size},
+       opacity: {condition: {param: 'pick', value: point.opacity}, value: point.faded}}},
     {data: {name: 'boundaries'}, mark: {type: 'line', color: '#e4002b', strokeWidth: 2.5, clip: true},
      encoding: {x: {field: 'x', type: 'quantitative'}, y: {field: 'y', type: 'quantitative'},
                 detail: {field: 'key'}, order: {field: 'x'}, tooltip: [{field: 'requirement'}]}},
@@ -81,7 +99,6 @@ export const scatter = {
                           halo ? {stroke: '#ffffff', strokeWidth: 4, strokeOpacity: 0.9} : {}),
       encoding: {x: {field: 'x', type: 'quantitative'}, y: {field: 'y', type: 'quantitative'}, text: {field: 'text'}}})),
   ],
-  // No per-point aria description: the canvas renderer does not use it, and
-  // formatting it for 20 000 points costs more than drawing them.
+  // No aria descriptions: the canvas renderer does not use them.
   config: {aria: false},
 };

@@ -41,6 +41,21 @@ for (const [name, spec] of Object.entries(specs)) {
     if (vg.width !== 900) problems.push(`${name}: the compiled width is ${vg.width}, not the top-level number`);
     vg.width = '@width@';
   }
+  // A scatterplot's point cloud (chart_specs.mjs): an image item whose picture is the
+  // canvas mountscreenCloud returns. Vega-Lite has no channel for that, so its
+  // expression comes in as the mark's url and moves to `image` here.
+  if (name === 'scatter') {
+    const marks = [];
+    const walk = (m) => { if (m.name === 'cloud_marks') marks.push(m); for (const c of m.marks ?? []) walk(c); };
+    walk(vg);
+    const update = marks.length === 1 && marks[0].type === 'image' ? marks[0].encode?.update : null;
+    if (!update || !/^mountscreenCloud\(/.test(update.url?.signal ?? '')) {
+      problems.push(`${name}: no image mark cloud_marks whose url is mountscreenCloud(...)`);
+    } else {
+      update.image = update.url;
+      delete update.url;
+    }
+  }
   const want = placeholders(spec), got = placeholders(vg);
   for (const p of want) if (!got.has(p)) problems.push(`${name}: placeholder ${p} lost in the compile`);
   compiled[name] = vg;

@@ -1,6 +1,7 @@
 // What is inlined into every report, generated at build time by embed_assets.cmake:
-// the JavaScript libraries from the pinned npm packages, and the charts compiled from
-// Vega-Lite to Vega (compile_charts.mjs).
+// the JavaScript libraries from the pinned npm packages, the charts compiled from
+// Vega-Lite to Vega (compile_charts.mjs) and the point cloud painter assembled from
+// WebAssembly text (compile_kernel.mjs).
 #pragma once
 
 #include <string_view>
@@ -21,5 +22,8 @@ const std::vector<Asset>& scripts();
 // One asset: report_charts.json, {"histogram": VEGA_SPEC, "scatter": VEGA_SPEC} with
 // "@name@" placeholders (chart_specs.mjs), no '<' in it.
 const std::vector<Asset>& chart_templates();
+
+// One asset: cloud.wasm.b64, the WebAssembly module of cloud.wat in base64.
+const std::vector<Asset>& cloud_kernel();
 
 }  // namespace mountscreen::report

@@ -123,18 +123,204 @@ constexpr std::string_view kPageScript = R"JS(
       views[el.id] = r.view;
       if (times.first_chart_ms === undefined) mark('first-chart');
     });
-  // A scatterplot point's tooltip: its datum (chart_specs.mjs), shown as the plotted
-  // columns, the metric (5 significant digits) and whether it is included, by the
-  // tooltip handler vega-embed gave the first histogram (vega-embed does not export
-  // it; the handlers of all charts share one tooltip element anyway).
-  const pointTooltip = (p) => (handler, event, item, value) => {
+  // A scatterplot point's tooltip: the point under the pointer in the chart's cloud
+  // (the picture of its points, below), shown as the plotted columns, the metric (5
+  // significant digits) and whether it is included, by the tooltip handler vega-embed
+  // gave the first histogram (vega-embed does not export it; the handlers of all
+  // charts share one tooltip element anyway). Elsewhere on the picture: no tooltip.
+  const pointTooltip = (p, id) => (handler, event, item, value) => {
     const show = views['hist-0'].tooltip();
-    if (value && item && value === item.datum && item.mark.marktype === 'symbol') {
+    if (item && item.mark.name === 'cloud_marks') {
+      const c = clouds[id], i = c.under(event, item);
       const f = views['hist-0'].locale().format('.5~g');
-      value = {[p.x]: f(value.x), [p.y]: f(value.y), [M.metric]: f(value.v), setup: value.setup};
+      value = i < 0 ? null : {[p.x]: f(c.x[i]), [p.y]: f(c.y[i]), [M.metric]: f(c.v[i]), setup: c.inc[i] ? 'included' : 'excluded'};
     }
     return show(handler, event, item, value);
   };
+
+  // A scatterplot's points are one picture (chart_specs.mjs says why): the canvas that
+  // mountscreenCloud paints, for the scales' current domains and the legend
+  // selection, from the sample's columns. It paints what Vega would for a symbol mark
+  // of the same encoding: in sample order, each point its colour from the chart's own
+  // colour scale (256 steps over its domain), its opacity, a circle or a cross of the
+  // template's sizes, anti-aliased as the browser draws that shape (its coverage
+  // masks, for 4 x 4 sub-pixel positions of the centre), blended over the points
+  // before it (the WebAssembly painter, cloud.wat), on a canvas of the plot's size in
+  // device pixels. Vega draws the canvas under its axes, boundary lines and legends,
+  // and writes it into PNG and SVG exports.
+  const clouds = {};  // by chart element id; window.mountscreenClouds, for tests
+  window.mountscreenClouds = clouds;
+  // Vega's symbol shapes of area `size` (px^2) centred at 0: a path, and whether a
+  // point lies inside (for the tooltip).
+  const shapes = {
+    circle: {path: (ctx, x, y, r) => { ctx.moveTo(x + r, y); ctx.arc(x, y, r, 0, 2 * Math.PI); },
+             inside: (r) => (x, y) => x * x + y * y <= r * r},
+    cross: {path: (ctx, x, y, r) => {
+              const s = r / 2.5;
+              ctx.moveTo(x - r, y - s);
+              for (const [u, v] of [[-r, s], [-s, s], [-s, r], [s, r], [s, s], [r, s], [r, -s], [s, -s], [s, -r], [-s, -r], [-s, -s]]) ctx.lineTo(x + u, y + v);
+              ctx.closePath();
+            },
+            inside: (r) => (x, y) => { const s = r / 2.5, ax = Math.abs(x), ay = Math.abs(y); return (ax <= r && ay <= s) || (ax <= s && ay <= r); }},
+  };
+  const kSub = 4;
+  // The coverage masks of a shape of area `size` at `dpr` device pixels a px, one per
+  // sub-pixel position of its centre (kSub x kSub), each as the pixels it covers:
+  // offsets from the centre's pixel and coverage, read back from the shape drawn by
+  // the browser (anti-aliased as Vega's own symbols would be). Made once a page for
+  // each shape, size and dpr.
+  const maskCache = {};
+  const masks = (shape, size, dpr) => {
+    const name = [shape, size, dpr].join();
+    if (maskCache[name]) return maskCache[name];
+    const r = Math.sqrt(size) / 2, rd = r * dpr, h = Math.ceil(rd) + 1, m = 2 * h + 1;
+    const cv = document.createElement('canvas');
+    cv.width = kSub * kSub * m, cv.height = m;
+    const ctx = cv.getContext('2d', {willReadFrequently: true});
+    ctx.beginPath();
+    for (let q = 0; q < kSub * kSub; q++) shapes[shape].path(ctx, q * m + h + ((q % kSub) + 0.5) / kSub, h + (Math.floor(q / kSub) + 0.5) / kSub, rd);
+    ctx.fill();
+    const px = ctx.getImageData(0, 0, cv.width, m).data, dx = [], dy = [], cov = [], start = [], count = [];
+    for (let q = 0; q < kSub * kSub; q++) {
+      start.push(dx.length);
+      for (let j = 0; j < m; j++) {
+        for (let i = 0; i < m; i++) {
+          const a = px[(j * cv.width + q * m + i) * 4 + 3];
+          if (a > 0) dx.push(i - h), dy.push(j - h), cov.push(a / 255);
+        }
+      }
+      count.push(dx.length - start[q]);
+    }
+    return (maskCache[name] = {dx: Int32Array.from(dx), dy: Int32Array.from(dy), cov: Float32Array.from(cov), start, count, r,
+                               inside: shapes[shape].inside(r)});
+  };
+  const rgb = (css) => {
+    let m = /^rgba?\(\s*([\d.]+)[,\s]+([\d.]+)[,\s]+([\d.]+)/.exec(css);
+    if (m) return [+m[1], +m[2], +m[3]];
+    m = /^#([0-9a-f]{2})([0-9a-f]{2})([0-9a-f]{2})$/i.exec(css);
+    if (m) return [parseInt(m[1], 16), parseInt(m[2], 16), parseInt(m[3], 16)];
+    throw new Error('scatterplot: colour ' + css + ' not understood');
+  };
+  // The painter (cloud.wat), compiled when the first cloud is painted; one instance
+  // for every chart.
+  let kernel = null;
+  const painter = () => {
+    if (!kernel) {
+      const module = new WebAssembly.Module(bytes(document.getElementById('cloud-kernel').textContent));
+      kernel = new WebAssembly.Instance(module, {}).exports;
+    }
+    return kernel;
+  };
+  const kGrid = 8;  // px: the cells of the index that finds the point under the pointer
+  const cloud = (id, xs, ys, vs, inc, look) => {
+    const n = xs.length, px = new Float32Array(n), py = new Float32Array(n);
+    // draws: how often it was painted; paint_ms: how long the last paint took.
+    const c = {x: xs, y: ys, v: vs, inc, n, draws: 0, paint_ms: null, canvas: null};
+    const canvases = [document.createElement('canvas'), document.createElement('canvas')];
+    let key = null, lut = null, steps = null, shapeOf = null, index = null, plot = null;
+    c.paint = (view, xd, yd, xr, yr, vd, store) => {
+      const dpr = window.devicePixelRatio || 1;
+      const picked = new Set(store.map((t) => t.values[0]));
+      const want = JSON.stringify([xd, yd, xr, yr, vd, [...picked], dpr]);
+      if (want === key) return c.canvas;
+      key = want;
+      const t0 = performance.now();
+      if (n > 0 && (!lut || lut.dpr !== dpr || lut.vd.join() !== vd.join())) {
+        const colour = view.scale('color');
+        lut = {dpr, vd: vd.slice(), rgb: new Float32Array(768)};  // 256 reds, greens, blues
+        for (let k = 0; k < 256; k++) [lut.rgb[k], lut.rgb[256 + k], lut.rgb[512 + k]] = rgb(colour(vd[0] + (vd[1] - vd[0]) * k / 255));
+        steps = new Uint8Array(n);
+        for (let i = 0; i < n; i++) steps[i] = Math.round(255 * Math.min(1, Math.max(0, (vs[i] - vd[0]) / ((vd[1] - vd[0]) || 1))));
+        shapeOf = [masks(look.excluded.shape, look.excluded.size, dpr), masks(look.included.shape, look.included.size, dpr)];
+      }
+      const w = Math.abs(xr[1] - xr[0]), h = Math.abs(yr[0] - yr[1]), W = Math.max(1, Math.round(w * dpr)), H = Math.max(1, Math.round(h * dpr));
+      // The painter's memory (cloud.wat says what each array holds), grown to fit.
+      const K = shapeOf[0].dx.length + shapeOf[1].dx.length;
+      let end = 0;
+      const take = (size) => { const at = end; end += Math.ceil(size / 16) * 16; return at; };
+      const pLut = take(3072), pTab = take(256), pAlpha = take(8), pDx = take(4 * K), pDy = take(4 * K), pCov = take(4 * K);
+      const pXs = take(4 * n), pYs = take(4 * n), pSteps = take(n), pInc = take(n), pOut = take(4 * W * H);
+      const k = painter();
+      if (end > k.memory.buffer.byteLength) k.memory.grow(Math.ceil((end - k.memory.buffer.byteLength) / 65536));
+      const buf = k.memory.buffer;
+      new Float32Array(buf, pLut, 768).set(lut.rgb);
+      const tab = new Int32Array(buf, pTab, 64);
+      let first = 0;
+      shapeOf.forEach((S, si) => {
+        new Int32Array(buf, pDx + 4 * first, S.dx.length).set(S.dx);
+        new Int32Array(buf, pDy + 4 * first, S.dy.length).set(S.dy);
+        new Float32Array(buf, pCov + 4 * first, S.cov.length).set(S.cov);
+        for (let q = 0; q < kSub * kSub; q++) tab[2 * (16 * si + q)] = first + S.start[q], tab[2 * (16 * si + q) + 1] = S.count[q];
+        first += S.dx.length;
+      });
+      new Float32Array(buf, pAlpha, 2).set(['excluded', 'included'].map((s) => (picked.size === 0 || picked.has(s) ? look.opacity : look.faded)));
+      new Uint8Array(buf, pSteps, n).set(steps);
+      new Uint8Array(buf, pInc, n).set(inc);
+      // Centres in pixels from the plot's top left corner (range('y') runs from the
+      // bottom up), kept for the tooltip; the painter gets device pixels, NaN for a
+      // point with a missing value or far outside the plot.
+      const X = new Float32Array(buf, pXs, n), Y = new Float32Array(buf, pYs, n);
+      const x0 = Math.min(xr[0], xr[1]), y0 = Math.min(yr[0], yr[1]);
+      const sx = (xr[1] - xr[0]) / ((xd[1] - xd[0]) || 1), sy = (yr[1] - yr[0]) / ((yd[1] - yd[0]) || 1);
+      for (let i = 0; i < n; i++) {
+        const x = xr[0] - x0 + (xs[i] - xd[0]) * sx, y = yr[0] - y0 + (ys[i] - yd[0]) * sy;
+        const shown = x > -8 && x < w + 8 && y > -8 && y < h + 8 && vs[i] === vs[i];
+        px[i] = vs[i] === vs[i] ? x : NaN, py[i] = y;
+        X[i] = shown ? x * dpr : NaN, Y[i] = y * dpr;
+      }
+      k.paint(n, W, H, pXs, pYs, pSteps, pInc, pLut, pTab, pDx, pDy, pCov, pAlpha, pOut);
+      const canvas = canvases[c.draws++ % 2];  // a new object each time, so Vega redraws
+      canvas.width = W, canvas.height = H;
+      canvas.getContext('2d').putImageData(new ImageData(new Uint8ClampedArray(buf, pOut, 4 * W * H), W, H), 0, 0);
+      index = null, plot = {w, h};
+      c.paint_ms = performance.now() - t0;
+      return (c.canvas = canvas);
+    };
+    // The point under the pointer (a DOM event over the cloud's image item): of the
+    // points whose shape, 1 px larger, holds it, the one drawn last, as Vega would pick
+    // the topmost symbol; -1 for none.
+    c.under = (event, item) => {
+      let gx = item.x || 0, gy = item.y || 0;
+      for (let g = item.mark.group; g; g = g.mark && g.mark.group) gx += g.x || 0, gy += g.y || 0;
+      // Vega draws the scene at its origin plus its padding (vega-view's offset()).
+      const box = document.querySelector('#' + id + ' canvas').getBoundingClientRect();
+      const [ox, oy] = views[id].origin(), pad = views[id].padding();
+      return c.at(event.clientX - box.left - pad.left - ox - gx, event.clientY - box.top - pad.top - oy - gy);
+    };
+    c.at = (mx, my) => {
+      if (!plot) return -1;
+      const nx = Math.max(1, Math.ceil(plot.w / kGrid)), ny = Math.max(1, Math.ceil(plot.h / kGrid));
+      if (!index) {  // the drawn points by cell of kGrid px, in drawing order
+        const cellOf = new Int32Array(n), start = new Int32Array(nx * ny + 1);
+        for (let i = 0; i < n; i++) {
+          const cx = Math.floor(px[i] / kGrid), cy = Math.floor(py[i] / kGrid);
+          cellOf[i] = px[i] === px[i] && cx >= 0 && cx < nx && cy >= 0 && cy < ny ? cx + nx * cy : -1;
+          if (cellOf[i] >= 0) start[cellOf[i] + 1]++;
+        }
+        for (let k = 0; k < nx * ny; k++) start[k + 1] += start[k];
+        const order = new Int32Array(start[nx * ny]), next = start.slice(0, -1);
+        for (let i = 0; i < n; i++) if (cellOf[i] >= 0) order[next[cellOf[i]]++] = i;
+        index = {start, order};
+      }
+      let best = -1;
+      const reach = 1 + Math.max(shapeOf[0].r, shapeOf[1].r);
+      for (let cy = Math.max(0, Math.floor((my - reach) / kGrid)); cy <= Math.min(ny - 1, Math.floor((my + reach) / kGrid)); cy++) {
+        for (let cx = Math.max(0, Math.floor((mx - reach) / kGrid)); cx <= Math.min(nx - 1, Math.floor((mx + reach) / kGrid)); cx++) {
+          for (let j = index.start[cy * nx + cx], e = index.start[cy * nx + cx + 1]; j < e; j++) {
+            const i = index.order[j], S = shapeOf[inc[i]], dx = mx - px[i], dy = my - py[i];
+            if (i > best && S.inside(dx * S.r / (S.r + 1), dy * S.r / (S.r + 1))) best = i;
+          }
+        }
+      }
+      return best;
+    };
+    clouds[id] = c;
+    return c;
+  };
+  vega.expressionFunction('mountscreenCloud', function (id, xd, yd, xr, yr, vd, store) {
+    return clouds[id].paint(this.context.dataflow, xd, yd, xr, yr, vd, store);
+  });
+
   const jobs = [];
   const B = M.bins;
   const maxAll = Math.max(1, ...B.all);
@@ -170,7 +356,7 @@ constexpr std::string_view kPageScript = R"JS(
   });
 
   // A scatterplot's sample arrives as base64 columns of 16-bit codes over [lo, hi]
-  // (report.cpp, quantised()); 65535 is a missing value. Uint8Array.fromBase64 decodes
+  // (report.cpp, quantised()); 65535 is a missing value (NaN here). Uint8Array.fromBase64 decodes
   // natively where the browser has it (2025 on); atob otherwise.
   const bytes = (b64) => {
     if (Uint8Array.fromBase64) return Uint8Array.fromBase64(b64);
@@ -179,10 +365,10 @@ constexpr std::string_view kPageScript = R"JS(
     return out;
   };
   const column = (c) => {
-    const b = bytes(c.codes), out = new Array(b.length >> 1), k = (c.hi - c.lo) / 65534;
+    const b = bytes(c.codes), out = new Float64Array(b.length >> 1), k = (c.hi - c.lo) / 65534;
     for (let i = 0; i < out.length; i++) {
       const code = b[2 * i] | (b[2 * i + 1] << 8);
-      out[i] = code === 65535 ? null : c.lo + code * k;
+      out[i] = code === 65535 ? NaN : c.lo + code * k;
     }
     return out;
   };
@@ -204,7 +390,7 @@ constexpr std::string_view kPageScript = R"JS(
     for (let i = 0; i < n; i++) {
       px[i] = (xs[i] - dom.x[0]) * sx, py[i] = (dom.y[1] - ys[i]) * sy;
       // A point without coordinates never lies under a box; it goes nowhere.
-      cell[i] = xs[i] === null || ys[i] === null ? -1 : cellOf(px[i], kNx) + kNx * cellOf(py[i], kNy);
+      cell[i] = Number.isNaN(xs[i] + ys[i]) ? -1 : cellOf(px[i], kNx) + kNx * cellOf(py[i], kNy);
       if (cell[i] >= 0) start[cell[i] + 1]++;
     }
     for (let c = 0; c < kNx * kNy; c++) start[c + 1] += start[c];
@@ -278,7 +464,7 @@ constexpr std::string_view kPageScript = R"JS(
       // Built when its turn comes, after the histograms are drawn.
       later.push(() => {
         const xs = column(p.xs), ys = column(p.ys), v = column(p.v), inc = bytes(p.inc);
-        const pts = xs.map((x, i) => ({x, y: ys[i], v: v[i], setup: inc[i] ? 'included' : 'excluded'}));
+        cloud(el.id, xs, ys, v, inc, T.scatter.usermeta.cloud);
         const bpts = [];
         p.boundaries.forEach((b) => {
           b.points.forEach((pt) => bpts.push({x: pt.x, y: pt.y, key: b.label + ':' + pt.seg, requirement: b.text}));
@@ -297,9 +483,8 @@ constexpr std::string_view kPageScript = R"JS(
                      '; drag to pan, wheel to zoom'],
           x: p.x, y: p.y, metric: M.metric,
           x_domain: dom.x, y_domain: dom.y, v_domain: p.v_domain,
-        }, {points: pts, boundaries: bpts, labels});
-        el.dataset.points = String(pts.length);
-        return embed(el, spec, 'canvas', pointTooltip(p));
+        }, {cloud: [{cloud: el.id}], points: [], boundaries: bpts, labels});
+        return embed(el, spec, 'canvas', pointTooltip(p, el.id));
       });
       k++;
     });
@@ -444,6 +629,10 @@ std::string render_page(const PageInput& in) {
   // The charts, compiled from Vega-Lite at build time; no '<' in them (compile_charts.mjs).
   h += "<script type=\"application/json\" id=\"chart-templates\">";
   h += chart_templates().front().text();
+  h += "</script>\n";
+  // The scatterplots' point cloud painter, WebAssembly in base64 (cloud.wat).
+  h += "<script type=\"application/octet-stream\" id=\"cloud-kernel\">";
+  h += cloud_kernel().front().text();
   h += "</script>\n";
   for (const auto& a : scripts()) {
     h += fmt::format("<script>/* {} */\n", a.name);
