@@ -12,7 +12,9 @@
 // fair estimate of the open time on an idle machine when the machine is busy). Prints one line
 // per report with the size, medians and ranges, and the load average before and after
 // (the machine is shared: timings mean little without it).
-// usage: node bench/report_open.mjs [--runs N] [--json] REPORT.html...
+// --interleave opens the reports in turn (A B A B ...) instead of each RUNS times in a
+// row, so that an A/B comparison sees the same load on both sides.
+// usage: node bench/report_open.mjs [--runs N] [--interleave] [--json] REPORT.html...
 import {createRequire} from 'node:module';
 import fs from 'node:fs';
 import os from 'node:os';
@@ -25,15 +27,16 @@ const {chromium} = require('playwright-core');
 
 const args = process.argv.slice(2);
 let runs = 5;
-let asJson = false;
+let asJson = false, interleave = false;
 const files = [];
 for (let i = 0; i < args.length; i++) {
   if (args[i] === '--runs') runs = Number(args[++i]);
   else if (args[i] === '--json') asJson = true;
+  else if (args[i] === '--interleave') interleave = true;
   else files.push(args[i]);
 }
 if (!files.length || !(runs > 0)) {
-  console.error('usage: node bench/report_open.mjs [--runs N] [--json] REPORT.html...');
+  console.error('usage: node bench/report_open.mjs [--runs N] [--interleave] [--json] REPORT.html...');
   process.exit(2);
 }
 
@@ -110,10 +113,16 @@ async function openOnce(file) {
 }
 
 const results = [];
+const samplesOf = new Map(files.map((f) => [f, []]));
+const loadBefore = new Map();
+if (interleave) {
+  for (const f of files) loadBefore.set(f, load());
+  for (let r = 0; r < runs; r++) for (const f of files) samplesOf.get(f).push(await openOnce(f));
+}
 for (const file of files) {
-  const before = load();
-  const samples = [];
-  for (let r = 0; r < runs; r++) samples.push(await openOnce(file));
+  const before = loadBefore.get(file) ?? load();
+  const samples = samplesOf.get(file);
+  if (!interleave) for (let r = 0; r < runs; r++) samples.push(await openOnce(file));
   const keys = ['dom_content_loaded', 'first_chart', 'histograms', 'all_charts', 'wall', 'cpu', 'main_cpu'];
   const out = {report: file, bytes: fs.statSync(file).size, runs, load_before: before, load_after: load()};
   for (const k of keys) out[k] = stats(samples.map((s) => s[k]));
