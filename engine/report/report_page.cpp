@@ -133,7 +133,7 @@ constexpr std::string_view kPageScript = R"JS(
     if (item && item.mark.name === 'cloud_marks') {
       const c = clouds[id], i = c.under(event, item);
       const f = views['hist-0'].locale().format('.5~g');
-      value = i < 0 ? null : {[p.x]: f(c.x[i]), [p.y]: f(c.y[i]), [M.metric]: f(c.v[i]), setup: c.inc[i] ? 'included' : 'excluded'};
+      value = i < 0 ? null : {[p.x]: f(c.x(i)), [p.y]: f(c.y(i)), [M.metric]: f(c.v(i)), setup: c.inc[i] ? 'included' : 'excluded'};
     }
     return show(handler, event, item, value);
   };
@@ -212,12 +212,15 @@ constexpr std::string_view kPageScript = R"JS(
     return kernel;
   };
   const kGrid = 8;  // px: the cells of the index that finds the point under the pointer
-  const cloud = (id, xs, ys, vs, inc, look) => {
-    const n = xs.length, px = new Float32Array(n), py = new Float32Array(n);
-    // draws: how often it was painted; paint_ms: how long the last paint took.
-    const c = {x: xs, y: ys, v: vs, inc, n, draws: 0, paint_ms: null, canvas: null};
+  // A cloud of the sample's columns x, y, v (column(), below) and inc (0 excluded, 1
+  // included); `look` is the template's usermeta.cloud.
+  const cloud = (id, cols, inc, look) => {
+    const n = inc.length, px = new Float32Array(n), py = new Float32Array(n);
+    // x(i), y(i), v(i): a point's values; draws: how often it was painted; paint_ms:
+    // how long the last paint took.
+    const c = {x: (i) => cols.x.at(i), y: (i) => cols.y.at(i), v: (i) => cols.v.at(i), inc, n, draws: 0, paint_ms: null, canvas: null};
     const canvases = [document.createElement('canvas'), document.createElement('canvas')];
-    let key = null, lut = null, steps = null, shapeOf = null, index = null, plot = null;
+    let key = null, lut = null, shapeOf = null, index = null, plot = null;
     c.paint = (view, xd, yd, xr, yr, vd, store) => {
       const dpr = window.devicePixelRatio || 1;
       const picked = new Set(store.map((t) => t.values[0]));
@@ -229,8 +232,6 @@ constexpr std::string_view kPageScript = R"JS(
         const colour = view.scale('color');
         lut = {dpr, vd: vd.slice(), rgb: new Float32Array(768)};  // 256 reds, greens, blues
         for (let k = 0; k < 256; k++) [lut.rgb[k], lut.rgb[256 + k], lut.rgb[512 + k]] = rgb(colour(vd[0] + (vd[1] - vd[0]) * k / 255));
-        steps = new Uint8Array(n);
-        for (let i = 0; i < n; i++) steps[i] = Math.round(255 * Math.min(1, Math.max(0, (vs[i] - vd[0]) / ((vd[1] - vd[0]) || 1))));
         shapeOf = [masks(look.excluded.shape, look.excluded.size, dpr), masks(look.included.shape, look.included.size, dpr)];
       }
       const w = Math.abs(xr[1] - xr[0]), h = Math.abs(yr[0] - yr[1]), W = Math.max(1, Math.round(w * dpr)), H = Math.max(1, Math.round(h * dpr));
@@ -240,6 +241,7 @@ constexpr std::string_view kPageScript = R"JS(
       const take = (size) => { const at = end; end += Math.ceil(size / 16) * 16; return at; };
       const pLut = take(3072), pTab = take(256), pAlpha = take(8), pDx = take(4 * K), pDy = take(4 * K), pCov = take(4 * K);
       const pXs = take(4 * n), pYs = take(4 * n), pSteps = take(n), pInc = take(n), pOut = take(4 * W * H);
+      const pCx = take(2 * n), pCy = take(2 * n), pCv = take(2 * n);
       const k = painter();
       if (end > k.memory.buffer.byteLength) k.memory.grow(Math.ceil((end - k.memory.buffer.byteLength) / 65536));
       const buf = k.memory.buffer;
@@ -254,20 +256,21 @@ constexpr std::string_view kPageScript = R"JS(
         first += S.dx.length;
       });
       new Float32Array(buf, pAlpha, 2).set(['excluded', 'included'].map((s) => (picked.size === 0 || picked.has(s) ? look.opacity : look.faded)));
-      new Uint8Array(buf, pSteps, n).set(steps);
       new Uint8Array(buf, pInc, n).set(inc);
+      new Uint16Array(buf, pCx, n).set(cols.x.codes), new Uint16Array(buf, pCy, n).set(cols.y.codes), new Uint16Array(buf, pCv, n).set(cols.v.codes);
+      // The colour steps, over the colour scale's domain.
+      const span = (vd[1] - vd[0]) || 1;
+      k.steps(n, pCv, 255 * (cols.v.lo - vd[0]) / span, 255 * cols.v.k / span, pSteps);
       // Centres in pixels from the plot's top left corner (range('y') runs from the
-      // bottom up), kept for the tooltip; the painter gets device pixels, NaN for a
-      // point with a missing value or far outside the plot.
-      const X = new Float32Array(buf, pXs, n), Y = new Float32Array(buf, pYs, n);
+      // bottom up), NaN for a point with a missing value or more than 8 px outside the
+      // plot: kept for the tooltip, then in device pixels for the painter.
       const x0 = Math.min(xr[0], xr[1]), y0 = Math.min(yr[0], yr[1]);
       const sx = (xr[1] - xr[0]) / ((xd[1] - xd[0]) || 1), sy = (yr[1] - yr[0]) / ((yd[1] - yd[0]) || 1);
-      for (let i = 0; i < n; i++) {
-        const x = xr[0] - x0 + (xs[i] - xd[0]) * sx, y = yr[0] - y0 + (ys[i] - yd[0]) * sy;
-        const shown = x > -8 && x < w + 8 && y > -8 && y < h + 8 && vs[i] === vs[i];
-        px[i] = vs[i] === vs[i] ? x : NaN, py[i] = y;
-        X[i] = shown ? x * dpr : NaN, Y[i] = y * dpr;
-      }
+      const place = (d) => k.place(n, pCx, pCy, pCv, d * (xr[0] - x0 + (cols.x.lo - xd[0]) * sx), d * cols.x.k * sx,
+                                   d * (yr[0] - y0 + (cols.y.lo - yd[0]) * sy), d * cols.y.k * sy, d * w, d * h, d * 8, pXs, pYs);
+      place(1);
+      px.set(new Float32Array(buf, pXs, n)), py.set(new Float32Array(buf, pYs, n));
+      if (dpr !== 1) place(dpr);
       k.paint(n, W, H, pXs, pYs, pSteps, pInc, pLut, pTab, pDx, pDy, pCov, pAlpha, pOut);
       const canvas = canvases[c.draws++ % 2];  // a new object each time, so Vega redraws
       canvas.width = W, canvas.height = H;
@@ -364,13 +367,14 @@ constexpr std::string_view kPageScript = R"JS(
     for (let i = 0; i < bin.length; i++) out[i] = bin.charCodeAt(i);
     return out;
   };
+  // A column: its codes (little-endian, as every browser's platform is; swapped
+  // otherwise), lo and the step k, and at(i), the value of row i.
+  const littleEndian = new Uint8Array(new Uint16Array([1]).buffer)[0] === 1;
   const column = (c) => {
-    const b = bytes(c.codes), out = new Float64Array(b.length >> 1), k = (c.hi - c.lo) / 65534;
-    for (let i = 0; i < out.length; i++) {
-      const code = b[2 * i] | (b[2 * i + 1] << 8);
-      out[i] = code === 65535 ? NaN : c.lo + code * k;
-    }
-    return out;
+    const b = bytes(c.codes), codes = new Uint16Array(b.buffer, b.byteOffset, b.length >> 1);
+    if (!littleEndian) for (let i = 0; i < codes.length; i++) codes[i] = b[2 * i] | (b[2 * i + 1] << 8);
+    const k = (c.hi - c.lo) / 65534;
+    return {codes, lo: c.lo, k, at: (i) => (codes[i] === 65535 ? NaN : c.lo + codes[i] * k)};
   };
   // Where a boundary's label goes: of a few points along its line and a few places
   // around each (above, below, beside), the one whose label box stays inside the plot,
@@ -383,18 +387,23 @@ constexpr std::string_view kPageScript = R"JS(
   // count is the same; over all 20 000 points it was a tenth of the open time).
   const kCell = 16, kNx = Math.ceil(kW / kCell), kNy = Math.ceil(kH / kCell);
   const cellOf = (v, n) => Math.min(n - 1, Math.max(0, Math.floor(v / kCell)));
-  const pointGrid = (xs, ys, dom) => {
-    const sx = kW / ((dom.x[1] - dom.x[0]) || 1), sy = kH / ((dom.y[1] - dom.y[0]) || 1);
-    const n = xs.length, px = new Float64Array(n), py = new Float64Array(n), cell = new Int32Array(n);
+  const pointGrid = (cols, dom) => {
+    // The pixels by the painter's place (cloud.wat), as the cloud's first paint has them.
+    const sx = kW / ((dom.x[1] - dom.x[0]) || 1), sy = kH / ((dom.y[1] - dom.y[0]) || 1), n = cols.x.codes.length;
+    const k = painter(), pCx = 0, pCy = pCx + 2 * n, pCv = pCy + 2 * n, pXs = Math.ceil((pCv + 2 * n) / 16) * 16, pYs = pXs + 4 * n;
+    if (pYs + 4 * n > k.memory.buffer.byteLength) k.memory.grow(Math.ceil((pYs + 4 * n - k.memory.buffer.byteLength) / 65536));
+    const buf = k.memory.buffer;
+    new Uint16Array(buf, pCx, n).set(cols.x.codes), new Uint16Array(buf, pCy, n).set(cols.y.codes), new Uint16Array(buf, pCv, n).set(cols.v.codes);
+    k.place(n, pCx, pCy, pCv, (cols.x.lo - dom.x[0]) * sx, cols.x.k * sx, (dom.y[1] - cols.y.lo) * sy, -cols.y.k * sy, kW, kH, 16, pXs, pYs);
+    const px = new Float32Array(buf, pXs, n).slice(), py = new Float32Array(buf, pYs, n).slice(), cell = new Int32Array(n);
     const start = new Int32Array(kNx * kNy + 1);
     for (let i = 0; i < n; i++) {
-      px[i] = (xs[i] - dom.x[0]) * sx, py[i] = (dom.y[1] - ys[i]) * sy;
-      // A point without coordinates never lies under a box; it goes nowhere.
-      cell[i] = Number.isNaN(xs[i] + ys[i]) ? -1 : cellOf(px[i], kNx) + kNx * cellOf(py[i], kNy);
+      // A point without coordinates (or far outside) never lies under a box; it goes nowhere.
+      cell[i] = Number.isNaN(px[i]) ? -1 : cellOf(px[i], kNx) + kNx * cellOf(py[i], kNy);
       if (cell[i] >= 0) start[cell[i] + 1]++;
     }
     for (let c = 0; c < kNx * kNy; c++) start[c + 1] += start[c];
-    const gx = new Float64Array(start[kNx * kNy]), gy = new Float64Array(gx.length), next = start.slice(0, -1);
+    const gx = new Float32Array(start[kNx * kNy]), gy = new Float32Array(gx.length), next = start.slice(0, -1);
     for (let i = 0; i < n; i++) if (cell[i] >= 0) gx[next[cell[i]]] = px[i], gy[next[cell[i]]++] = py[i];
     return (c, halfW, halfH) => {  // points strictly inside the box of half sizes halfW, halfH at c
       let covered = 0;
@@ -463,8 +472,8 @@ constexpr std::string_view kPageScript = R"JS(
       scat.appendChild(el);
       // Built when its turn comes, after the histograms are drawn.
       later.push(() => {
-        const xs = column(p.xs), ys = column(p.ys), v = column(p.v), inc = bytes(p.inc);
-        cloud(el.id, xs, ys, v, inc, T.scatter.usermeta.cloud);
+        const cols = {x: column(p.xs), y: column(p.ys), v: column(p.v)};
+        cloud(el.id, cols, bytes(p.inc), T.scatter.usermeta.cloud);
         const bpts = [];
         p.boundaries.forEach((b) => {
           b.points.forEach((pt) => bpts.push({x: pt.x, y: pt.y, key: b.label + ':' + pt.seg, requirement: b.text}));
@@ -474,7 +483,7 @@ constexpr std::string_view kPageScript = R"JS(
         // coordinates (report.cpp), and the plot is an empty unit square.
         const nice = (d) => vega.scale('linear')().domain(d[0] === null ? [0, 1] : d).nice().domain();
         const dom = {x: nice(p.domain.x), y: nice(p.domain.y)};
-        const under = p.boundaries.length ? pointGrid(xs, ys, dom) : null;
+        const under = p.boundaries.length ? pointGrid(cols, dom) : null;
         const labels = p.boundaries.map((b, bi) => labelSpot(b, p.boundaries.filter((o, oi) => oi !== bi), dom, under));
         const spec = chart(T.scatter, {
           title: `${s.name}: ${p.y} against ${p.x}`,

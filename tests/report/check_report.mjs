@@ -135,7 +135,7 @@ try {
         const picture = images.length === 1 ? images[0].image : null;
         let finite = true, included = 0;
         for (let i = 0; i < cloud.n; i++) {
-          finite = finite && Number.isFinite(cloud.x[i]) && Number.isFinite(cloud.y[i]) && Number.isFinite(cloud.v[i]);
+          finite = finite && Number.isFinite(cloud.x(i)) && Number.isFinite(cloud.y(i)) && Number.isFinite(cloud.v(i));
           included += cloud.inc[i];
         }
         return {id: el.id, set: Number(el.dataset.set), canvas: !!c, w: c ? c.width : 0, h: c ? c.height : 0,
@@ -249,7 +249,7 @@ try {
       };
       walk(view.scenegraph().root);
       const pic = image.image, k = pic.width / image.width;
-      const x = view.scale('x')(cloud.x[i]), y = view.scale('y')(cloud.y[i]);
+      const x = view.scale('x')(cloud.x(i)), y = view.scale('y')(cloud.y(i));
       const d = window.pixelsOf(pic);
       const at = (u, v) => { const o = (Math.floor(v) * pic.width + Math.floor(u)) * 4; return [d[o], d[o + 1], d[o + 2], d[o + 3]]; };
       let area = 0;
@@ -263,14 +263,14 @@ try {
                              const h = /^#(..)(..)(..)$/.exec(css) ?? [];
                              return m.length ? [+m[1], +m[2], +m[3]] : [parseInt(h[1], 16), parseInt(h[2], 16), parseInt(h[3], 16)]; };
       return {x, y, client: [box.left + ox + x, box.top + oy + y], centre, area: area / (centre[3] || 1) / (k * k), page: [...px],
-              colour: rgb(view.scale('color')(cloud.v[i])), draws: cloud.draws, domain: view.scale('x').domain(),
-              values: [cloud.x[i], cloud.y[i], cloud.v[i]], setup: cloud.inc[i]};
+              colour: rgb(view.scale('color')(cloud.v(i))), draws: cloud.draws, domain: view.scale('x').domain(),
+              values: [cloud.x(i), cloud.y(i), cloud.v(i)], setup: cloud.inc[i]};
     }, [c.id, i]);
     // Alone: no other point within 6 px, no boundary vertex or segment within 8 px, 10 px inside the plot.
     const lonely = await page.evaluate((id) => {
       const view = window.mountscreenViews[id], cloud = window.mountscreenClouds[id];
       const sx = view.scale('x'), sy = view.scale('y'), n = cloud.n, X = new Float64Array(n), Y = new Float64Array(n);
-      for (let i = 0; i < n; i++) X[i] = sx(cloud.x[i]), Y[i] = sy(cloud.y[i]);
+      for (let i = 0; i < n; i++) X[i] = sx(cloud.x(i)), Y[i] = sy(cloud.y(i));
       const lines = {};
       const walk = (mark) => {
         if (mark.marktype === 'line') for (const it of mark.items) (lines[it.datum.key] ??= []).push([it.x, it.y]);
