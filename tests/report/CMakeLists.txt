@@ -28,7 +28,11 @@ add_test(NAME report_scatter_option
 # Sampling: fewer points than rows, so the stratified note and its budget are exercised.
 add_test(NAME report_sampled
   COMMAND ${check} --name sampled --histograms 1 --scatterplots 1 -- run rules/new.req ${data} --report-max-points 1000)
-set_tests_properties(report_single report_compare report_scatter_option report_sampled PROPERTIES
+# A high-density screen (devicePixelRatio 2): the point image in device pixels.
+add_test(NAME report_hidpi
+  COMMAND ${check} --name hidpi --histograms 2 --scatterplots 2 --dpr 2
+          -- compare rules/benchmark.req rules/new.req ${data} --limit-from rules/benchmark.req)
+set_tests_properties(report_single report_compare report_scatter_option report_sampled report_hidpi PROPERTIES
   FIXTURES_REQUIRED report_data LABELS report WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 120)
 # The build step that writes the inlined libraries as ASCII: same meaning, or a stop.
 add_test(NAME report_ascii_scripts COMMAND ${MOUNTSCREEN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/ascii_scripts_test.mjs)

@@ -18,7 +18,7 @@
 //   - every number of the summary and requirement tables equal to `--format json`;
 //   - a full-page screenshot saved beside the report, and the size and open time printed.
 // usage: node check_report.mjs --screen EXE --out DIR --name NAME [--max-open-ms MS]
-//          [--histograms N] [--scatterplots N] -- SCREEN-ARGS...
+//          [--histograms N] [--scatterplots N] [--dpr N] -- SCREEN-ARGS...
 import {spawnSync} from 'node:child_process';
 import {createRequire} from 'node:module';
 import fs from 'node:fs';
@@ -62,7 +62,8 @@ const browser = await chromium.launch({
          '--disable-sync', '--no-first-run'],
 });
 try {
-  const context = await browser.newContext({offline: true, viewport: {width: 1280, height: 900}});
+  // --dpr 2: a high-density screen (the point image is painted in device pixels).
+  const context = await browser.newContext({offline: true, viewport: {width: 1280, height: 900}, deviceScaleFactor: Number(opts.dpr ?? 1)});
   const page = await context.newPage();
   page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') fail(`console ${m.type()}: ${m.text()}`); });
   page.on('pageerror', (e) => fail(`page error: ${e.message}`));
