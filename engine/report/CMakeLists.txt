@@ -3,7 +3,9 @@
 # report carries and parses only the Vega runtime: the pinned minified builds of vega
 # and vega-embed (web/package-lock.json, installed into web/node_modules by
 # scripts/install-report-web.sh) and the compiled charts are embedded into the
-# library at build time, so a report is one file that needs no network.
+# library at build time, so a report is one file that needs no network. So is the
+# scatterplots' point painter, WebAssembly assembled from cloud.wat with the pinned wabt
+# (compile_kernel.mjs).
 set(REPORT_WEB_DIR ${CMAKE_CURRENT_SOURCE_DIR}/web/node_modules)
 set(REPORT_JS
   ${REPORT_WEB_DIR}/vega/build/vega.min.js
