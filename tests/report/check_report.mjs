@@ -229,7 +229,8 @@ try {
   //     the metric, 5 significant digits, and included/excluded, with that point's
   //     values; 4.5 px beside it there is no tooltip;
   //   - after a wheel zoom: the domain narrows, the image is painted again and the
-  //     point is where the new scales put it; a double click restores the domain;
+  //     point is where the new scales put it; after a drag it follows the pointer;
+  //     a double click restores the domain;
   //   - after a click on the legend's other entry: the point fades to the faded
   //     opacity, and comes back when the selection is cleared.
   // (A dense plot may have no lone point; every report must have one somewhere.)
@@ -378,6 +379,21 @@ try {
     } else if (zoomed.x > 10 && zoomed.x < 510 && zoomed.y > 10 && zoomed.y < 390) {
       if (Math.hypot(zoomed.x - before.x, zoomed.y - before.y) < 1) fail(`${c.id}: zoom: point ${i} did not move`);
       checkPixels('zoomed', zoomed, i);
+    }
+    await page.mouse.dblclick(bx + ox + 260, by + oy + 200);
+    await page.waitForTimeout(100);
+    // Drag 40 px to the right: the point follows, painted again; a double click resets.
+    const unzoomed = await probe(i);
+    await page.mouse.move(bx + ox + 200, by + oy + 200);
+    await page.mouse.down();
+    for (let k = 1; k <= 4; k++) await page.mouse.move(bx + ox + 200 + 10 * k, by + oy + 200);
+    await page.mouse.up();
+    await page.waitForTimeout(100);
+    const panned = await probe(i);
+    if (panned.draws <= unzoomed.draws || Math.abs(panned.x - unzoomed.x - 40) > 1 || Math.abs(panned.y - unzoomed.y) > 1) {
+      fail(`${c.id}: drag: point ${i} moved from ${unzoomed.x},${unzoomed.y} to ${panned.x},${panned.y}, painted ${unzoomed.draws} -> ${panned.draws} times`);
+    } else if (panned.x < 510) {
+      checkPixels('dragged', panned, i);
     }
     await page.mouse.dblclick(bx + ox + 260, by + oy + 200);
     await page.waitForTimeout(100);
