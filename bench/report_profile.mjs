@@ -183,7 +183,9 @@ for (let i = 0; i + 1 < samples.length; i++) {
   const dt = samples[i + 1].ts - samples[i].ts;
   const f = nodes.get(samples[i].id)?.callFrame ?? {functionName: '?'};
   const script = f.url && f.url.endsWith('.html') ? scriptOf(f.lineNumber) : null;
-  const where = script ? script.name : f.url ? path.basename(f.url) : f.functionName;
+  // (The page's only WebAssembly is the point painter, engine/report/cloud.wat.)
+  const where = script ? script.name : f.url?.startsWith('wasm://') ? 'point painter (WebAssembly)'
+    : f.url ? path.basename(f.url) : f.functionName;
   byScript.set(where, (byScript.get(where) ?? 0) + dt);
   let key = `${f.functionName || '(anonymous)'} [${where}:${f.lineNumber}:${f.columnNumber}]`;
   if (script && sourceMaps[where] && f.lineNumber === script.line + 1) {
