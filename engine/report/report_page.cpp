@@ -202,14 +202,70 @@ constexpr std::string_view kPageScript = R"JS(
     throw new Error('scatterplot: colour ' + css + ' not understood');
   };
   // The painter (cloud.wat), compiled when the first cloud is painted; one instance
-  // for every chart.
+  // for every chart. Where the browser runs no WebAssembly (Safari's Lockdown Mode, a
+  // policy), the same three functions in JavaScript over the same memory layout (slower
+  // when cold, the same picture; the report_nowasm test checks it).
   let kernel = null;
   const painter = () => {
     if (!kernel) {
-      const module = new WebAssembly.Module(bytes(document.getElementById('cloud-kernel').textContent));
-      kernel = new WebAssembly.Instance(module, {}).exports;
+      if (typeof WebAssembly === 'object') {
+        const module = new WebAssembly.Module(bytes(document.getElementById('cloud-kernel').textContent));
+        kernel = new WebAssembly.Instance(module, {}).exports;
+      } else {
+        kernel = scriptPainter();
+      }
     }
     return kernel;
+  };
+  const scriptPainter = () => {
+    const memory = {buffer: new ArrayBuffer(65536), grow(pages) {
+      const b = new ArrayBuffer(this.buffer.byteLength + 65536 * pages);
+      new Uint8Array(b).set(new Uint8Array(this.buffer));
+      this.buffer = b;
+    }};
+    const byte = (v) => Math.min(255, Math.trunc(Math.max(0, v + 0.5)));
+    return {
+      memory,
+      place(n, cx, cy, cv, ax, bx, ay, by, W, H, margin, xs, ys) {
+        const b = memory.buffer, qx = new Uint16Array(b, cx, n), qy = new Uint16Array(b, cy, n), qv = new Uint16Array(b, cv, n);
+        const X = new Float32Array(b, xs, n), Y = new Float32Array(b, ys, n);
+        for (let i = 0; i < n; i++) {
+          const x = ax + bx * qx[i], y = ay + by * qy[i];
+          const out = qx[i] === 65535 || qy[i] === 65535 || qv[i] === 65535 || x < -margin || x > W + margin || y < -margin || y > H + margin;
+          X[i] = out ? NaN : x, Y[i] = out ? NaN : y;
+        }
+      },
+      steps(n, cv, a, b, out) {
+        const q = new Uint16Array(memory.buffer, cv, n), o = new Uint8Array(memory.buffer, out, n);
+        for (let i = 0; i < n; i++) o[i] = q[i] === 65535 ? 0 : byte(Math.max(0, Math.fround(a + b * q[i])));
+      },
+      paint(n, W, H, xs, ys, steps, inc, lut, tab, dx, dy, cov, alpha, out) {
+        const b = memory.buffer, X = new Float32Array(b, xs, n), Y = new Float32Array(b, ys, n), st = new Uint8Array(b, steps, n);
+        const sh = new Uint8Array(b, inc, n), L = new Float32Array(b, lut, 768), T = new Int32Array(b, tab, 64), A = new Float32Array(b, alpha, 2);
+        const DX = new Int32Array(b, dx), DY = new Int32Array(b, dy), C = new Float32Array(b, cov), o = new Uint8Array(b, out, 4 * W * H);
+        o.fill(0);
+        for (let i = 0; i < n; i++) {
+          if (X[i] !== X[i] || Y[i] !== Y[i]) continue;
+          const ix = Math.floor(X[i]), iy = Math.floor(Y[i]), s = sh[i];
+          const q = 4 * Math.min(3, Math.trunc((Y[i] - iy) * 4)) + Math.min(3, Math.trunc((X[i] - ix) * 4));
+          const first = T[2 * (16 * s + q)], end = first + T[2 * (16 * s + q) + 1];
+          const r = L[st[i]], g = L[256 + st[i]], bl = L[512 + st[i]], a0 = A[s];
+          for (let t = first; t < end; t++) {
+            const x = ix + DX[t], y = iy + DY[t];
+            if (x < 0 || x >= W || y < 0 || y >= H) continue;
+            const a = Math.fround(a0 * C[t]), k = 1 - a, p = 4 * (y * W + x);
+            o[p] = byte(r * a + o[p] * k), o[p + 1] = byte(g * a + o[p + 1] * k), o[p + 2] = byte(bl * a + o[p + 2] * k);
+            o[p + 3] = byte(255 * a + o[p + 3] * k);
+          }
+        }
+        for (let p = 0; p < o.length; p += 4) {
+          if (o[p + 3] > 0) {
+            const k = 255 / o[p + 3];
+            o[p] = byte(o[p] * k), o[p + 1] = byte(o[p + 1] * k), o[p + 2] = byte(o[p + 2] * k);
+          }
+        }
+      },
+    };
   };
   const kGrid = 8;  // px: the cells of the index that finds the point under the pointer
   // A cloud of the sample's columns x, y, v (column(), below) and inc (0 excluded, 1

@@ -32,7 +32,11 @@ add_test(NAME report_sampled
 add_test(NAME report_hidpi
   COMMAND ${check} --name hidpi --histograms 2 --scatterplots 2 --dpr 2
           -- compare rules/benchmark.req rules/new.req ${data} --limit-from rules/benchmark.req)
-set_tests_properties(report_single report_compare report_scatter_option report_sampled report_hidpi PROPERTIES
+# No WebAssembly in the browser: the point painter's JavaScript fallback, the same checks.
+add_test(NAME report_nowasm
+  COMMAND ${check} --name nowasm --histograms 2 --scatterplots 2 --no-wasm 1
+          -- compare rules/benchmark.req rules/new.req ${data} --limit-from rules/benchmark.req)
+set_tests_properties(report_single report_compare report_scatter_option report_sampled report_hidpi report_nowasm PROPERTIES
   FIXTURES_REQUIRED report_data LABELS report WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TIMEOUT 120)
 # The build step that writes the inlined libraries as ASCII: same meaning, or a stop.
 add_test(NAME report_ascii_scripts COMMAND ${MOUNTSCREEN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/ascii_scripts_test.mjs)

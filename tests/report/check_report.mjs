@@ -18,7 +18,7 @@
 //   - every number of the summary and requirement tables equal to `--format json`;
 //   - a full-page screenshot saved beside the report, and the size and open time printed.
 // usage: node check_report.mjs --screen EXE --out DIR --name NAME [--max-open-ms MS]
-//          [--histograms N] [--scatterplots N] [--dpr N] -- SCREEN-ARGS...
+//          [--histograms N] [--scatterplots N] [--dpr N] [--no-wasm 1] -- SCREEN-ARGS...
 import {spawnSync} from 'node:child_process';
 import {createRequire} from 'node:module';
 import fs from 'node:fs';
@@ -64,6 +64,8 @@ const browser = await chromium.launch({
 try {
   // --dpr 2: a high-density screen (the point image is painted in device pixels).
   const context = await browser.newContext({offline: true, viewport: {width: 1280, height: 900}, deviceScaleFactor: Number(opts.dpr ?? 1)});
+  // --no-wasm: a browser without WebAssembly (the page's point painter falls back to JavaScript).
+  if (opts['no-wasm'] === '1') await context.addInitScript(() => { delete window.WebAssembly; });
   const page = await context.newPage();
   page.on('console', (m) => { if (m.type() === 'error' || m.type() === 'warning') fail(`console ${m.type()}: ${m.text()}`); });
   page.on('pageerror', (e) => fail(`page error: ${e.message}`));
@@ -432,6 +434,8 @@ try {
     await page.mouse.move(0, 0);
   }
 
+  const painter = await page.evaluate(() => typeof WebAssembly === 'object' ? 'wasm' : 'script');
+  if (painter !== (opts['no-wasm'] === '1' ? 'script' : 'wasm')) fail(`the page has ${painter} for the point painter`);
   if (charts.scatter.length && !lone.some((l) => l.points[1] !== undefined)) fail(`no lone included point in any scatterplot: ${JSON.stringify(lone)}`);
 
   // Every table number against the JSON report.
