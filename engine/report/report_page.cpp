@@ -123,18 +123,263 @@ constexpr std::string_view kPageScript = R"JS(
       views[el.id] = r.view;
       if (times.first_chart_ms === undefined) mark('first-chart');
     });
-  // A scatterplot point's tooltip: its datum (chart_specs.mjs), shown as the plotted
-  // columns, the metric (5 significant digits) and whether it is included, by the
-  // tooltip handler vega-embed gave the first histogram (vega-embed does not export
-  // it; the handlers of all charts share one tooltip element anyway).
-  const pointTooltip = (p) => (handler, event, item, value) => {
+  // A scatterplot point's tooltip: the point under the pointer in the chart's cloud
+  // (the picture of its points, below), shown as the plotted columns, the metric (5
+  // significant digits) and whether it is included, by the tooltip handler vega-embed
+  // gave the first histogram (vega-embed does not export it; the handlers of all
+  // charts share one tooltip element anyway). Elsewhere on the picture: no tooltip.
+  const pointTooltip = (p, id) => (handler, event, item, value) => {
     const show = views['hist-0'].tooltip();
-    if (value && item && value === item.datum && item.mark.marktype === 'symbol') {
+    if (item && item.mark.name === 'cloud_marks') {
+      const c = clouds[id], i = c.under(event, item);
       const f = views['hist-0'].locale().format('.5~g');
-      value = {[p.x]: f(value.x), [p.y]: f(value.y), [M.metric]: f(value.v), setup: value.setup};
+      value = i < 0 ? null : {[p.x]: f(c.x(i)), [p.y]: f(c.y(i)), [M.metric]: f(c.v(i)), setup: c.inc[i] ? 'included' : 'excluded'};
     }
     return show(handler, event, item, value);
   };
+
+  // A scatterplot's points are one picture (chart_specs.mjs says why): the canvas that
+  // mountscreenCloud paints, for the scales' current domains and the legend
+  // selection, from the sample's columns. It paints what Vega would for a symbol mark
+  // of the same encoding: in sample order, each point its colour from the chart's own
+  // colour scale (256 steps over its domain), its opacity, a circle or a cross of the
+  // template's sizes, anti-aliased as the browser draws that shape (its coverage
+  // masks, for 4 x 4 sub-pixel positions of the centre), blended over the points
+  // before it (the WebAssembly painter, cloud.wat), on a canvas of the plot's size in
+  // device pixels. Vega draws the canvas under its axes, boundary lines and legends,
+  // and writes it into PNG and SVG exports.
+  const clouds = {};  // by chart element id; window.mountscreenClouds, for tests
+  window.mountscreenClouds = clouds;
+  // Vega's symbol shapes of area `size` (px^2) centred at 0: a path, and whether a
+  // point lies inside (for the tooltip).
+  const shapes = {
+    circle: {path: (ctx, x, y, r) => { ctx.moveTo(x + r, y); ctx.arc(x, y, r, 0, 2 * Math.PI); },
+             inside: (r) => (x, y) => x * x + y * y <= r * r},
+    cross: {path: (ctx, x, y, r) => {
+              const s = r / 2.5;
+              ctx.moveTo(x - r, y - s);
+              for (const [u, v] of [[-r, s], [-s, s], [-s, r], [s, r], [s, s], [r, s], [r, -s], [s, -s], [s, -r], [-s, -r], [-s, -s]]) ctx.lineTo(x + u, y + v);
+              ctx.closePath();
+            },
+            inside: (r) => (x, y) => { const s = r / 2.5, ax = Math.abs(x), ay = Math.abs(y); return (ax <= r && ay <= s) || (ax <= s && ay <= r); }},
+  };
+  const kSub = 4;
+  // The coverage masks of a shape of area `size` at `dpr` device pixels a px, one per
+  // sub-pixel position of its centre (kSub x kSub), each as the pixels it covers:
+  // offsets from the centre's pixel and coverage, read back from the shape drawn by
+  // the browser (anti-aliased as Vega's own symbols would be). Made once a page for
+  // each shape, size and dpr.
+  const maskCache = {};
+  const masks = (shape, size, dpr) => {
+    const name = [shape, size, dpr].join();
+    if (maskCache[name]) return maskCache[name];
+    const r = Math.sqrt(size) / 2, rd = r * dpr, h = Math.ceil(rd) + 1, m = 2 * h + 1;
+    const cv = document.createElement('canvas');
+    cv.width = kSub * kSub * m, cv.height = m;
+    const ctx = cv.getContext('2d', {willReadFrequently: true});
+    ctx.beginPath();
+    for (let q = 0; q < kSub * kSub; q++) shapes[shape].path(ctx, q * m + h + ((q % kSub) + 0.5) / kSub, h + (Math.floor(q / kSub) + 0.5) / kSub, rd);
+    ctx.fill();
+    const px = ctx.getImageData(0, 0, cv.width, m).data, dx = [], dy = [], cov = [], start = [], count = [];
+    for (let q = 0; q < kSub * kSub; q++) {
+      start.push(dx.length);
+      for (let j = 0; j < m; j++) {
+        for (let i = 0; i < m; i++) {
+          const a = px[(j * cv.width + q * m + i) * 4 + 3];
+          if (a > 0) dx.push(i - h), dy.push(j - h), cov.push(a / 255);
+        }
+      }
+      count.push(dx.length - start[q]);
+    }
+    return (maskCache[name] = {dx: Int32Array.from(dx), dy: Int32Array.from(dy), cov: Float32Array.from(cov), start, count, r,
+                               inside: shapes[shape].inside(r)});
+  };
+  const rgb = (css) => {
+    let m = /^rgba?\(\s*([\d.]+)[,\s]+([\d.]+)[,\s]+([\d.]+)/.exec(css);
+    if (m) return [+m[1], +m[2], +m[3]];
+    m = /^#([0-9a-f]{2})([0-9a-f]{2})([0-9a-f]{2})$/i.exec(css);
+    if (m) return [parseInt(m[1], 16), parseInt(m[2], 16), parseInt(m[3], 16)];
+    throw new Error('scatterplot: colour ' + css + ' not understood');
+  };
+  // The painter (cloud.wat), compiled when the first cloud is painted; one instance
+  // for every chart. Where the browser runs no WebAssembly (Safari's Lockdown Mode, a
+  // policy), the same three functions in JavaScript over the same memory layout (slower
+  // when cold, the same picture; the report_nowasm test checks it).
+  let kernel = null;
+  const painter = () => {
+    if (!kernel) {
+      if (typeof WebAssembly === 'object') {
+        const module = new WebAssembly.Module(bytes(document.getElementById('cloud-kernel').textContent));
+        kernel = new WebAssembly.Instance(module, {}).exports;
+      } else {
+        kernel = scriptPainter();
+      }
+    }
+    return kernel;
+  };
+  const scriptPainter = () => {
+    const memory = {buffer: new ArrayBuffer(65536), grow(pages) {
+      const b = new ArrayBuffer(this.buffer.byteLength + 65536 * pages);
+      new Uint8Array(b).set(new Uint8Array(this.buffer));
+      this.buffer = b;
+    }};
+    const byte = (v) => Math.min(255, Math.trunc(Math.max(0, v + 0.5)));
+    return {
+      memory,
+      place(n, cx, cy, cv, ax, bx, ay, by, W, H, margin, xs, ys) {
+        const b = memory.buffer, qx = new Uint16Array(b, cx, n), qy = new Uint16Array(b, cy, n), qv = new Uint16Array(b, cv, n);
+        const X = new Float32Array(b, xs, n), Y = new Float32Array(b, ys, n);
+        for (let i = 0; i < n; i++) {
+          const x = ax + bx * qx[i], y = ay + by * qy[i];
+          const out = qx[i] === 65535 || qy[i] === 65535 || qv[i] === 65535 || x < -margin || x > W + margin || y < -margin || y > H + margin;
+          X[i] = out ? NaN : x, Y[i] = out ? NaN : y;
+        }
+      },
+      steps(n, cv, a, b, out) {
+        const q = new Uint16Array(memory.buffer, cv, n), o = new Uint8Array(memory.buffer, out, n);
+        for (let i = 0; i < n; i++) o[i] = q[i] === 65535 ? 0 : byte(Math.max(0, Math.fround(a + b * q[i])));
+      },
+      paint(n, W, H, xs, ys, steps, inc, lut, tab, dx, dy, cov, alpha, out) {
+        const b = memory.buffer, X = new Float32Array(b, xs, n), Y = new Float32Array(b, ys, n), st = new Uint8Array(b, steps, n);
+        const sh = new Uint8Array(b, inc, n), L = new Float32Array(b, lut, 768), T = new Int32Array(b, tab, 64), A = new Float32Array(b, alpha, 2);
+        const DX = new Int32Array(b, dx), DY = new Int32Array(b, dy), C = new Float32Array(b, cov), o = new Uint8Array(b, out, 4 * W * H);
+        o.fill(0);
+        for (let i = 0; i < n; i++) {
+          if (X[i] !== X[i] || Y[i] !== Y[i]) continue;
+          const ix = Math.floor(X[i]), iy = Math.floor(Y[i]), s = sh[i];
+          const q = 4 * Math.min(3, Math.trunc((Y[i] - iy) * 4)) + Math.min(3, Math.trunc((X[i] - ix) * 4));
+          const first = T[2 * (16 * s + q)], end = first + T[2 * (16 * s + q) + 1];
+          const r = L[st[i]], g = L[256 + st[i]], bl = L[512 + st[i]], a0 = A[s];
+          for (let t = first; t < end; t++) {
+            const x = ix + DX[t], y = iy + DY[t];
+            if (x < 0 || x >= W || y < 0 || y >= H) continue;
+            const a = Math.fround(a0 * C[t]), k = 1 - a, p = 4 * (y * W + x);
+            o[p] = byte(r * a + o[p] * k), o[p + 1] = byte(g * a + o[p + 1] * k), o[p + 2] = byte(bl * a + o[p + 2] * k);
+            o[p + 3] = byte(255 * a + o[p + 3] * k);
+          }
+        }
+        for (let p = 0; p < o.length; p += 4) {
+          if (o[p + 3] > 0) {
+            const k = 255 / o[p + 3];
+            o[p] = byte(o[p] * k), o[p + 1] = byte(o[p + 1] * k), o[p + 2] = byte(o[p + 2] * k);
+          }
+        }
+      },
+    };
+  };
+  const kGrid = 8;  // px: the cells of the index that finds the point under the pointer
+  // A cloud of the sample's columns x, y, v (column(), below) and inc (0 excluded, 1
+  // included); `look` is the template's usermeta.cloud.
+  const cloud = (id, cols, inc, look) => {
+    const n = inc.length, px = new Float32Array(n), py = new Float32Array(n);
+    // x(i), y(i), v(i): a point's values; draws: how often it was painted; paint_ms:
+    // how long the last paint took.
+    const c = {x: (i) => cols.x.at(i), y: (i) => cols.y.at(i), v: (i) => cols.v.at(i), inc, n, draws: 0, paint_ms: null, canvas: null};
+    const canvases = [document.createElement('canvas'), document.createElement('canvas')];
+    let key = null, lut = null, shapeOf = null, index = null, plot = null;
+    c.paint = (view, xd, yd, xr, yr, vd, store) => {
+      const dpr = window.devicePixelRatio || 1;
+      const picked = new Set(store.map((t) => t.values[0]));
+      const want = JSON.stringify([xd, yd, xr, yr, vd, [...picked], dpr]);
+      if (want === key) return c.canvas;
+      key = want;
+      const t0 = performance.now();
+      if (n > 0 && (!lut || lut.dpr !== dpr || lut.vd.join() !== vd.join())) {
+        const colour = view.scale('color');
+        lut = {dpr, vd: vd.slice(), rgb: new Float32Array(768)};  // 256 reds, greens, blues
+        for (let k = 0; k < 256; k++) [lut.rgb[k], lut.rgb[256 + k], lut.rgb[512 + k]] = rgb(colour(vd[0] + (vd[1] - vd[0]) * k / 255));
+        shapeOf = [masks(look.excluded.shape, look.excluded.size, dpr), masks(look.included.shape, look.included.size, dpr)];
+      }
+      const w = Math.abs(xr[1] - xr[0]), h = Math.abs(yr[0] - yr[1]), W = Math.max(1, Math.round(w * dpr)), H = Math.max(1, Math.round(h * dpr));
+      // The painter's memory (cloud.wat says what each array holds), grown to fit.
+      const K = shapeOf[0].dx.length + shapeOf[1].dx.length;
+      let end = 0;
+      const take = (size) => { const at = end; end += Math.ceil(size / 16) * 16; return at; };
+      const pLut = take(3072), pTab = take(256), pAlpha = take(8), pDx = take(4 * K), pDy = take(4 * K), pCov = take(4 * K);
+      const pXs = take(4 * n), pYs = take(4 * n), pSteps = take(n), pInc = take(n), pOut = take(4 * W * H);
+      const pCx = take(2 * n), pCy = take(2 * n), pCv = take(2 * n);
+      const k = painter();
+      if (end > k.memory.buffer.byteLength) k.memory.grow(Math.ceil((end - k.memory.buffer.byteLength) / 65536));
+      const buf = k.memory.buffer;
+      new Float32Array(buf, pLut, 768).set(lut.rgb);
+      const tab = new Int32Array(buf, pTab, 64);
+      let first = 0;
+      shapeOf.forEach((S, si) => {
+        new Int32Array(buf, pDx + 4 * first, S.dx.length).set(S.dx);
+        new Int32Array(buf, pDy + 4 * first, S.dy.length).set(S.dy);
+        new Float32Array(buf, pCov + 4 * first, S.cov.length).set(S.cov);
+        for (let q = 0; q < kSub * kSub; q++) tab[2 * (16 * si + q)] = first + S.start[q], tab[2 * (16 * si + q) + 1] = S.count[q];
+        first += S.dx.length;
+      });
+      new Float32Array(buf, pAlpha, 2).set(['excluded', 'included'].map((s) => (picked.size === 0 || picked.has(s) ? look.opacity : look.faded)));
+      new Uint8Array(buf, pInc, n).set(inc);
+      new Uint16Array(buf, pCx, n).set(cols.x.codes), new Uint16Array(buf, pCy, n).set(cols.y.codes), new Uint16Array(buf, pCv, n).set(cols.v.codes);
+      // The colour steps, over the colour scale's domain.
+      const span = (vd[1] - vd[0]) || 1;
+      k.steps(n, pCv, 255 * (cols.v.lo - vd[0]) / span, 255 * cols.v.k / span, pSteps);
+      // Centres in pixels from the plot's top left corner (range('y') runs from the
+      // bottom up), NaN for a point with a missing value or more than 8 px outside the
+      // plot: kept for the tooltip, then in device pixels for the painter.
+      const x0 = Math.min(xr[0], xr[1]), y0 = Math.min(yr[0], yr[1]);
+      const sx = (xr[1] - xr[0]) / ((xd[1] - xd[0]) || 1), sy = (yr[1] - yr[0]) / ((yd[1] - yd[0]) || 1);
+      const place = (d) => k.place(n, pCx, pCy, pCv, d * (xr[0] - x0 + (cols.x.lo - xd[0]) * sx), d * cols.x.k * sx,
+                                   d * (yr[0] - y0 + (cols.y.lo - yd[0]) * sy), d * cols.y.k * sy, d * w, d * h, d * 8, pXs, pYs);
+      place(1);
+      px.set(new Float32Array(buf, pXs, n)), py.set(new Float32Array(buf, pYs, n));
+      if (dpr !== 1) place(dpr);
+      k.paint(n, W, H, pXs, pYs, pSteps, pInc, pLut, pTab, pDx, pDy, pCov, pAlpha, pOut);
+      const canvas = canvases[c.draws++ % 2];  // a new object each time, so Vega redraws
+      canvas.width = W, canvas.height = H;
+      canvas.getContext('2d').putImageData(new ImageData(new Uint8ClampedArray(buf, pOut, 4 * W * H), W, H), 0, 0);
+      index = null, plot = {w, h};
+      c.paint_ms = performance.now() - t0;
+      return (c.canvas = canvas);
+    };
+    // The point under the pointer (a DOM event over the cloud's image item): of the
+    // points whose shape, 1 px larger, holds it, the one drawn last, as Vega would pick
+    // the topmost symbol; -1 for none.
+    c.under = (event, item) => {
+      let gx = item.x || 0, gy = item.y || 0;
+      for (let g = item.mark.group; g; g = g.mark && g.mark.group) gx += g.x || 0, gy += g.y || 0;
+      // Vega draws the scene at its origin plus its padding (vega-view's offset()).
+      const box = document.querySelector('#' + id + ' canvas').getBoundingClientRect();
+      const [ox, oy] = views[id].origin(), pad = views[id].padding();
+      return c.at(event.clientX - box.left - pad.left - ox - gx, event.clientY - box.top - pad.top - oy - gy);
+    };
+    c.at = (mx, my) => {
+      if (!plot) return -1;
+      const nx = Math.max(1, Math.ceil(plot.w / kGrid)), ny = Math.max(1, Math.ceil(plot.h / kGrid));
+      if (!index) {  // the drawn points by cell of kGrid px, in drawing order
+        const cellOf = new Int32Array(n), start = new Int32Array(nx * ny + 1);
+        for (let i = 0; i < n; i++) {
+          const cx = Math.floor(px[i] / kGrid), cy = Math.floor(py[i] / kGrid);
+          cellOf[i] = px[i] === px[i] && cx >= 0 && cx < nx && cy >= 0 && cy < ny ? cx + nx * cy : -1;
+          if (cellOf[i] >= 0) start[cellOf[i] + 1]++;
+        }
+        for (let k = 0; k < nx * ny; k++) start[k + 1] += start[k];
+        const order = new Int32Array(start[nx * ny]), next = start.slice(0, -1);
+        for (let i = 0; i < n; i++) if (cellOf[i] >= 0) order[next[cellOf[i]]++] = i;
+        index = {start, order};
+      }
+      let best = -1;
+      const reach = 1 + Math.max(shapeOf[0].r, shapeOf[1].r);
+      for (let cy = Math.max(0, Math.floor((my - reach) / kGrid)); cy <= Math.min(ny - 1, Math.floor((my + reach) / kGrid)); cy++) {
+        for (let cx = Math.max(0, Math.floor((mx - reach) / kGrid)); cx <= Math.min(nx - 1, Math.floor((mx + reach) / kGrid)); cx++) {
+          for (let j = index.start[cy * nx + cx], e = index.start[cy * nx + cx + 1]; j < e; j++) {
+            const i = index.order[j], S = shapeOf[inc[i]], dx = mx - px[i], dy = my - py[i];
+            if (i > best && S.inside(dx * S.r / (S.r + 1), dy * S.r / (S.r + 1))) best = i;
+          }
+        }
+      }
+      return best;
+    };
+    clouds[id] = c;
+    return c;
+  };
+  vega.expressionFunction('mountscreenCloud', function (id, xd, yd, xr, yr, vd, store) {
+    return clouds[id].paint(this.context.dataflow, xd, yd, xr, yr, vd, store);
+  });
+
   const jobs = [];
   const B = M.bins;
   const maxAll = Math.max(1, ...B.all);
@@ -170,7 +415,7 @@ constexpr std::string_view kPageScript = R"JS(
   });
 
   // A scatterplot's sample arrives as base64 columns of 16-bit codes over [lo, hi]
-  // (report.cpp, quantised()); 65535 is a missing value. Uint8Array.fromBase64 decodes
+  // (report.cpp, quantised()); 65535 is a missing value (NaN here). Uint8Array.fromBase64 decodes
   // natively where the browser has it (2025 on); atob otherwise.
   const bytes = (b64) => {
     if (Uint8Array.fromBase64) return Uint8Array.fromBase64(b64);
@@ -178,13 +423,14 @@ constexpr std::string_view kPageScript = R"JS(
     for (let i = 0; i < bin.length; i++) out[i] = bin.charCodeAt(i);
     return out;
   };
+  // A column: its codes (little-endian, as every browser's platform is; swapped
+  // otherwise), lo and the step k, and at(i), the value of row i.
+  const littleEndian = new Uint8Array(new Uint16Array([1]).buffer)[0] === 1;
   const column = (c) => {
-    const b = bytes(c.codes), out = new Array(b.length >> 1), k = (c.hi - c.lo) / 65534;
-    for (let i = 0; i < out.length; i++) {
-      const code = b[2 * i] | (b[2 * i + 1] << 8);
-      out[i] = code === 65535 ? null : c.lo + code * k;
-    }
-    return out;
+    const b = bytes(c.codes), codes = new Uint16Array(b.buffer, b.byteOffset, b.length >> 1);
+    if (!littleEndian) for (let i = 0; i < codes.length; i++) codes[i] = b[2 * i] | (b[2 * i + 1] << 8);
+    const k = (c.hi - c.lo) / 65534;
+    return {codes, lo: c.lo, k, at: (i) => (codes[i] === 65535 ? NaN : c.lo + codes[i] * k)};
   };
   // Where a boundary's label goes: of a few points along its line and a few places
   // around each (above, below, beside), the one whose label box stays inside the plot,
@@ -197,18 +443,23 @@ constexpr std::string_view kPageScript = R"JS(
   // count is the same; over all 20 000 points it was a tenth of the open time).
   const kCell = 16, kNx = Math.ceil(kW / kCell), kNy = Math.ceil(kH / kCell);
   const cellOf = (v, n) => Math.min(n - 1, Math.max(0, Math.floor(v / kCell)));
-  const pointGrid = (xs, ys, dom) => {
-    const sx = kW / ((dom.x[1] - dom.x[0]) || 1), sy = kH / ((dom.y[1] - dom.y[0]) || 1);
-    const n = xs.length, px = new Float64Array(n), py = new Float64Array(n), cell = new Int32Array(n);
+  const pointGrid = (cols, dom) => {
+    // The pixels by the painter's place (cloud.wat), as the cloud's first paint has them.
+    const sx = kW / ((dom.x[1] - dom.x[0]) || 1), sy = kH / ((dom.y[1] - dom.y[0]) || 1), n = cols.x.codes.length;
+    const k = painter(), pCx = 0, pCy = pCx + 2 * n, pCv = pCy + 2 * n, pXs = Math.ceil((pCv + 2 * n) / 16) * 16, pYs = pXs + 4 * n;
+    if (pYs + 4 * n > k.memory.buffer.byteLength) k.memory.grow(Math.ceil((pYs + 4 * n - k.memory.buffer.byteLength) / 65536));
+    const buf = k.memory.buffer;
+    new Uint16Array(buf, pCx, n).set(cols.x.codes), new Uint16Array(buf, pCy, n).set(cols.y.codes), new Uint16Array(buf, pCv, n).set(cols.v.codes);
+    k.place(n, pCx, pCy, pCv, (cols.x.lo - dom.x[0]) * sx, cols.x.k * sx, (dom.y[1] - cols.y.lo) * sy, -cols.y.k * sy, kW, kH, 16, pXs, pYs);
+    const px = new Float32Array(buf, pXs, n).slice(), py = new Float32Array(buf, pYs, n).slice(), cell = new Int32Array(n);
     const start = new Int32Array(kNx * kNy + 1);
     for (let i = 0; i < n; i++) {
-      px[i] = (xs[i] - dom.x[0]) * sx, py[i] = (dom.y[1] - ys[i]) * sy;
-      // A point without coordinates never lies under a box; it goes nowhere.
-      cell[i] = xs[i] === null || ys[i] === null ? -1 : cellOf(px[i], kNx) + kNx * cellOf(py[i], kNy);
+      // A point without coordinates (or far outside) never lies under a box; it goes nowhere.
+      cell[i] = Number.isNaN(px[i]) ? -1 : cellOf(px[i], kNx) + kNx * cellOf(py[i], kNy);
       if (cell[i] >= 0) start[cell[i] + 1]++;
     }
     for (let c = 0; c < kNx * kNy; c++) start[c + 1] += start[c];
-    const gx = new Float64Array(start[kNx * kNy]), gy = new Float64Array(gx.length), next = start.slice(0, -1);
+    const gx = new Float32Array(start[kNx * kNy]), gy = new Float32Array(gx.length), next = start.slice(0, -1);
     for (let i = 0; i < n; i++) if (cell[i] >= 0) gx[next[cell[i]]] = px[i], gy[next[cell[i]]++] = py[i];
     return (c, halfW, halfH) => {  // points strictly inside the box of half sizes halfW, halfH at c
       let covered = 0;
@@ -277,8 +528,8 @@ constexpr std::string_view kPageScript = R"JS(
       scat.appendChild(el);
       // Built when its turn comes, after the histograms are drawn.
       later.push(() => {
-        const xs = column(p.xs), ys = column(p.ys), v = column(p.v), inc = bytes(p.inc);
-        const pts = xs.map((x, i) => ({x, y: ys[i], v: v[i], setup: inc[i] ? 'included' : 'excluded'}));
+        const cols = {x: column(p.xs), y: column(p.ys), v: column(p.v)};
+        cloud(el.id, cols, bytes(p.inc), T.scatter.usermeta.cloud);
         const bpts = [];
         p.boundaries.forEach((b) => {
           b.points.forEach((pt) => bpts.push({x: pt.x, y: pt.y, key: b.label + ':' + pt.seg, requirement: b.text}));
@@ -288,7 +539,7 @@ constexpr std::string_view kPageScript = R"JS(
         // coordinates (report.cpp), and the plot is an empty unit square.
         const nice = (d) => vega.scale('linear')().domain(d[0] === null ? [0, 1] : d).nice().domain();
         const dom = {x: nice(p.domain.x), y: nice(p.domain.y)};
-        const under = p.boundaries.length ? pointGrid(xs, ys, dom) : null;
+        const under = p.boundaries.length ? pointGrid(cols, dom) : null;
         const labels = p.boundaries.map((b, bi) => labelSpot(b, p.boundaries.filter((o, oi) => oi !== bi), dom, under));
         const spec = chart(T.scatter, {
           title: `${s.name}: ${p.y} against ${p.x}`,
@@ -297,9 +548,8 @@ constexpr std::string_view kPageScript = R"JS(
                      '; drag to pan, wheel to zoom'],
           x: p.x, y: p.y, metric: M.metric,
           x_domain: dom.x, y_domain: dom.y, v_domain: p.v_domain,
-        }, {points: pts, boundaries: bpts, labels});
-        el.dataset.points = String(pts.length);
-        return embed(el, spec, 'canvas', pointTooltip(p));
+        }, {cloud: [{cloud: el.id}], points: [], boundaries: bpts, labels});
+        return embed(el, spec, 'canvas', pointTooltip(p, el.id));
       });
       k++;
     });
@@ -444,6 +694,10 @@ std::string render_page(const PageInput& in) {
   // The charts, compiled from Vega-Lite at build time; no '<' in them (compile_charts.mjs).
   h += "<script type=\"application/json\" id=\"chart-templates\">";
   h += chart_templates().front().text();
+  h += "</script>\n";
+  // The scatterplots' point cloud painter, WebAssembly in base64 (cloud.wat).
+  h += "<script type=\"application/octet-stream\" id=\"cloud-kernel\">";
+  h += cloud_kernel().front().text();
   h += "</script>\n";
   for (const auto& a : scripts()) {
     h += fmt::format("<script>/* {} */\n", a.name);
