@@ -16,6 +16,7 @@
 #include "engine/cli/screen_options.hpp"
 #include "engine/report/report.hpp"
 #include "engine/screen/screening.hpp"
+#include "engine/screen/worker_pool.hpp"
 
 namespace mountscreen::cli {
 
@@ -65,6 +66,7 @@ struct ScreenCliOptions {
 };
 
 int run(const ScreenCliOptions& opt, bool compare) {
+  screen::start_workers();  // ready (scheduled, stacks touched) by the time the scan starts
   const screen::Dataset data = screen::Dataset::open(opt.data);
   report::ReportOptions ro;  // --scatter is checked against the columns before any screening work
   ro.scatter = report::resolve_scatter(opt.scatter, data);

@@ -10,6 +10,7 @@
 #include "engine/cli/screen_options.hpp"
 #include "engine/screen/screening.hpp"
 #include "engine/screen/tune.hpp"
+#include "engine/screen/worker_pool.hpp"
 
 namespace mountscreen::cli {
 
@@ -56,6 +57,7 @@ std::vector<double> numbers(const std::string& s, char sep, const std::string& w
 }
 
 int run(const TuneCliOptions& opt) {
+  screen::start_workers();
   const screen::Dataset data = screen::Dataset::open(opt.data);
   screen::TuneSpec spec;
   spec.rules_path = opt.rules;

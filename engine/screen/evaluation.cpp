@@ -12,6 +12,7 @@
 
 #include "engine/expr/program.hpp"
 #include "engine/expr/ranges.hpp"
+#include "engine/screen/worker_pool.hpp"
 
 namespace mountscreen::screen {
 
@@ -404,12 +405,7 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
       wake.wait(lock);
     }
   };
-  if (n_batches > 0) {
-    std::vector<std::thread> pool;
-    for (std::size_t t = 1; t < threads; ++t) pool.emplace_back(work, t);
-    work(0);
-    for (std::thread& th : pool) th.join();
-  }
+  if (n_batches > 0) run_parallel(threads, work);
   // The first failing chunk in file order decides the error, whatever the timing: the
   // chunks before it were all handed out before it, and each runs to its end.
   for (const std::exception_ptr& e : chunk_errors) {

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "engine/screen/worker_pool.hpp"
+
 namespace mountscreen::screen {
 
 namespace {
@@ -314,10 +316,7 @@ void BinnedMetric::open(std::size_t bin) {
       }
     }
   };
-  std::vector<std::thread> pool;
-  for (std::size_t p = 1; p < parts; ++p) pool.emplace_back(gather, p);
-  gather(0);
-  for (std::thread& t : pool) t.join();
+  run_parallel(parts, gather);
   for (std::size_t i = 0; i < todo.size(); ++i) {
     Opened& o = opened_[first_slot + i];
     for (const auto& part : found) {

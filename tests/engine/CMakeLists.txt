@@ -46,6 +46,7 @@ mountscreen_add_test(ranges_test SOURCES expr/ranges_test.cpp LIBS mountscreen_e
 mountscreen_add_test(evaluation_test SOURCES screen/evaluation_test.cpp LIBS mountscreen_screen mountscreen_test_support)
 mountscreen_add_test(metrics_test SOURCES screen/metrics_test.cpp LIBS mountscreen_screen)
 mountscreen_add_test(metric_bins_test SOURCES screen/metric_bins_test.cpp LIBS mountscreen_screen)
+mountscreen_add_test(worker_pool_test SOURCES screen/worker_pool_test.cpp LIBS mountscreen_screen)
 mountscreen_add_test(screen_command_test SOURCES cli/screen_command_test.cpp
   LIBS mountscreen_io mountscreen_test_support nlohmann_json::nlohmann_json LABELS cli RUNS_SCREEN)
 mountscreen_add_test(golden_rules_test SOURCES screen/golden_rules_test.cpp LIBS mountscreen_screen mountscreen_test_support)

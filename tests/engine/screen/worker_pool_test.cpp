@@ -1,0 +1,84 @@
+#include "engine/screen/worker_pool.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace mountscreen::screen {
+namespace {
+
+TEST(WorkerPool, EveryIndexRunsOnce) {
+  for (const std::size_t n : {0U, 1U, 2U, 3U, 7U, 33U}) {
+    std::vector<std::atomic<int>> runs(n);
+    run_parallel(n, [&](std::size_t i) { runs[i]++; });
+    for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(runs[i].load(), 1) << n << " tasks, index " << i;
+  }
+}
+
+TEST(WorkerPool, TasksRunSideBySideOnTheirOwnThreads) {
+  // Each task waits until all three have started: that ends only if they run at the
+  // same time, on three threads (the caller's for index 0). A time limit turns a
+  // sequential pool into a failure rather than a hang.
+  constexpr std::size_t kTasks = 3;
+  std::atomic<std::size_t> started{0};
+  std::atomic<bool> all_met{true};
+  std::vector<std::thread::id> ids(kTasks);
+  const auto caller = std::this_thread::get_id();
+  run_parallel(kTasks, [&](std::size_t i) {
+    ids[i] = std::this_thread::get_id();
+    ++started;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (started.load() < kTasks) {
+      if (std::chrono::steady_clock::now() > until) {
+        all_met = false;
+        return;
+      }
+      std::this_thread::yield();
+    }
+  });
+  EXPECT_TRUE(all_met.load());
+  EXPECT_EQ(ids[0], caller);
+  EXPECT_EQ(std::set<std::thread::id>(ids.begin(), ids.end()).size(), kTasks);
+}
+
+TEST(WorkerPool, TheFirstFailureByIndexIsRethrownAndThePoolStaysUsable) {
+  for (int round = 0; round < 3; ++round) {
+    std::atomic<int> ran{0};
+    try {
+      run_parallel(8, [&](std::size_t i) {
+        ++ran;
+        if (i == 5 || i == 2 || i == 7) throw std::runtime_error(std::to_string(i));
+      });
+      ADD_FAILURE() << "nothing thrown";
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "2");
+    }
+    EXPECT_EQ(ran.load(), 8);  // the others still ran to their end
+  }
+  std::atomic<int> after{0};
+  run_parallel(4, [&](std::size_t) { ++after; });
+  EXPECT_EQ(after.load(), 4);
+}
+
+TEST(WorkerPool, CallsFromSeveralThreadsTakeTurns) {
+  std::atomic<long> total{0};
+  std::vector<std::thread> callers;
+  start_workers();
+  for (int c = 0; c < 3; ++c) {
+    callers.emplace_back([&] {
+      for (int k = 0; k < 50; ++k)
+        run_parallel(4, [&](std::size_t i) { total += static_cast<long>(i) + 1; });
+    });
+  }
+  for (std::thread& t : callers) t.join();
+  EXPECT_EQ(total.load(), 3L * 50 * (1 + 2 + 3 + 4));
+}
+
+}  // namespace
+}  // namespace mountscreen::screen
