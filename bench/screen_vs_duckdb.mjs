@@ -56,20 +56,28 @@ const launch = async (argv) => {
 };
 const spawnMs = [];
 for (let i = 0; i < repeat; i++) spawnMs.push((await launch(['/bin/true'])).wall_ms);
+// Each timed item starts from an idle machine: without the pause, the process started
+// right after a query shared the cores with DuckDB's threads winding down (and node's
+// garbage collector), which doubled a third of our runs.
+const settle = () => new Promise((done) => setTimeout(done, 30));
 for (let i = 0; i < repeat; i++) {
+  await settle();
   const r = await launch([screen, rules, file, '--format', 'json']);
   report = JSON.parse(r.stdout);
   ours.push(r.wall_ms);
   oursCpu.push(r.cpu_ms);
+  await settle();
   const c0 = process.cpuUsage();
   const t0 = process.hrtime.bigint();
   count = Number((await conn.runAndReadAll(sql)).getRowObjectsJS()[0].n);
   duck.push(ms(t0));
   const c1 = process.cpuUsage(c0);
   duckCpu.push((c1.user + c1.system) / 1000);
+  await settle();
   const t1 = process.hrtime.bigint();
   await conn.runAndReadAll(sqlThree);
   duckThree.push(ms(t1));
+  await settle();
   const t2 = process.hrtime.bigint();
   q95 = Number((await conn.runAndReadAll(sqlLimit)).getRowObjectsJS()[0].q95);
   duckLimit.push(ms(t2));

@@ -26,12 +26,15 @@ node bench/screen_vs_duckdb.mjs build/release/bin/screen bench/rules/line_bench.
 node -e '
 const r = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
 const best = (v) => Math.min(...v);
+const median = (v) => { const s = [...v].sort((a, b) => a - b); return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2; };
 const o = best(r.ours_ms), d = best(r.duck_ms);
 const rate = (ms) => (r.rows / (ms / 1000) / 1e6).toFixed(2);
 console.log(`${r.rows} rows x 219 columns, zstd; rule: EA_CG_z <= 1250*Gamma[5][1][5] + 95.7; DuckDB threads=${r.threads}; best of ${r.ours_ms.length}`);
 console.log(`screen (full report)   ${rate(o).padStart(7)} M rows/s (${o.toFixed(1)} ms, whole process)`);
 console.log(`DuckDB count(*) FILTER ${rate(d).padStart(7)} M rows/s (${d.toFixed(1)} ms)`);
 console.log(`ratio ours/DuckDB ${(d / o).toFixed(2)}   (included ${r.n_included} in both; limit ${r.limit}, switch-over ${r.switch_over})`);
+const om = median(r.ours_ms), dm = median(r.duck_ms);
+console.log(`medians: screen ${om.toFixed(1)} ms, DuckDB ${dm.toFixed(1)} ms; ratio of medians ${(dm / om).toFixed(2)}`);
 const d3 = best(r.duck_three_ms), dl = best(r.duck_limit_ms);
 console.log(`for scale: DuckDB count + sum(VDV) (the 3 columns screen decodes) ${d3.toFixed(1)} ms, ratio ${(d3 / o).toFixed(2)}; count + quantile_cont (the limit) ${dl.toFixed(1)} ms, ratio ${(dl / o).toFixed(2)}`);
 const floor = best(r.spawn_true_ms);
