@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <mutex>
 #include <thread>
 
 #include "engine/diag/diagnostic.hpp"
@@ -945,7 +946,10 @@ struct ParquetReader::Impl {
   std::vector<ColumnDescriptor> schema;
   std::vector<KeyValueEntry> kv;
   std::vector<GroupRef> groups;
-  std::vector<std::vector<ChunkInfo>> chunks;  // [group][column]
+  // [group][column], each made on first use (chunk()): a scan asks for a few columns
+  // of files that have hundreds.
+  mutable std::vector<std::vector<std::optional<ChunkInfo>>> chunks;
+  mutable std::mutex chunks_mutex;
   std::int64_t num_rows = 0;
   mutable std::vector<Workspace> workspaces;  // one per decoding thread
 
@@ -985,16 +989,13 @@ struct ParquetReader::Impl {
     }
     for (std::size_t g = 0; g < p.meta.row_groups.size(); ++g) {
       const RowGroup& rg = p.meta.row_groups[g];
-      std::vector<ChunkInfo> info;
       for (const Leaf& leaf : leaves) {
-        const ColumnChunk& cc = rg.columns[leaf.chunk_index];
-        if (!cc.meta_data) {
+        if (!rg.columns[leaf.chunk_index].meta_data) {
           fail("parquet-corrupt-metadata", src->name(), std::nullopt,
                fmt::format("column '{}' of row group {} has no metadata", leaf.descriptor.name, g));
         }
-        info.push_back(chunk_info(*cc.meta_data, leaf.descriptor));
       }
-      chunks.push_back(std::move(info));
+      chunks.emplace_back(leaves.size());
       groups.push_back({parts.size(), g});
     }
     num_rows += p.meta.num_rows;
@@ -1048,7 +1049,15 @@ std::int64_t ParquetReader::row_group_rows(std::size_t g) const {
   return impl_->parts[r.part].meta.row_groups[r.group].num_rows;
 }
 const ChunkInfo& ParquetReader::chunk(std::size_t g, std::size_t c) const {
-  return impl_->chunks.at(g).at(c);
+  std::optional<ChunkInfo>& info = impl_->chunks.at(g).at(c);
+  const std::lock_guard lock(impl_->chunks_mutex);
+  if (!info) {
+    const GroupRef& ref = impl_->groups[g];
+    const Leaf& leaf = impl_->leaves[c];
+    const RowGroup& rg = impl_->parts[ref.part].meta.row_groups[ref.group];
+    info = chunk_info(*rg.columns[leaf.chunk_index].meta_data, leaf.descriptor);
+  }
+  return *info;
 }
 int ParquetReader::format_version() const { return impl_->parts.front().meta.version; }
 const std::optional<std::string>& ParquetReader::created_by() const {
