@@ -186,42 +186,6 @@ void Dataset::read_column(std::size_t b, std::size_t column, std::size_t k, Batc
   }
 }
 
-void Dataset::read_views(std::size_t first, std::size_t count, const std::vector<std::string>& names,
-                         std::vector<BatchView>& out, const std::vector<std::vector<std::uint8_t>>* skip) const {
-  out.resize(count);
-  const auto skipped = [&](std::size_t k, std::size_t c) { return skip != nullptr && (*skip)[k][c] != 0; };
-  const std::vector<std::size_t> idx = resolve(names);
-  for (std::size_t k = 0; k < count; ++k) begin_view(first + k, names.size(), out[k]);
-  if (!impl_->parquet) {
-    for (std::size_t k = 0; k < count; ++k) {
-      for (std::size_t c = 0; c < names.size(); ++c) {
-        if (!skipped(k, c)) read_column(first + k, idx[c], c, out[k], 0);
-      }
-    }
-    return;
-  }
-  // Every chunk of the `count` batches decoded side by side on the reader's threads,
-  // into the views' own storage (moved out and back, so its capacity is reused).
-  std::vector<std::vector<std::size_t>> wanted(count);
-  std::vector<io::Table> tables(count);
-  for (std::size_t k = 0; k < count; ++k) {
-    for (std::size_t c = 0; c < names.size(); ++c) {
-      if (skipped(k, c)) continue;
-      wanted[k].push_back(idx[c]);
-      tables[k].columns.push_back(std::move(out[k].storage[c]));
-    }
-  }
-  impl_->parquet->read_row_groups(first, wanted, tables);
-  for (std::size_t k = 0; k < count; ++k) {
-    std::size_t j = 0;
-    for (std::size_t c = 0; c < names.size(); ++c) {
-      if (skipped(k, c)) continue;
-      out[k].storage[c] = std::move(tables[k].columns[j++]);
-      point_at(out[k], c, &out[k].storage[c]);
-    }
-  }
-}
-
 std::vector<std::optional<expr::ValueRange>> Dataset::column_ranges(std::size_t b,
                                                                    const std::vector<std::string>& names) const {
   std::vector<std::optional<expr::ValueRange>> out(names.size());
@@ -265,10 +229,21 @@ std::optional<std::pair<double, double>> Dataset::value_bounds(const std::string
 }
 
 DoubleBatch Dataset::read(std::size_t b, const std::vector<std::string>& names) const {
-  // The owning form of read_views, for callers that keep the batch.
-  std::vector<BatchView> views;
-  read_views(b, 1, names, views);
-  const BatchView& v = views.front();
+  // One batch kept by the caller (--explain, the report, tune): its Parquet chunks
+  // decoded side by side on the reader's threads, then copied out.
+  BatchView v;
+  begin_view(b, names.size(), v);
+  const std::vector<std::size_t> idx = resolve(names);
+  if (impl_->parquet) {
+    std::vector<io::Table> tables(1);
+    impl_->parquet->read_row_groups(b, 1, idx, tables);
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      v.storage[k] = std::move(tables[0].columns[k]);
+      point_at(v, k, &v.storage[k]);
+    }
+  } else {
+    for (std::size_t k = 0; k < names.size(); ++k) read_column(b, idx[k], k, v, 0);
+  }
   DoubleBatch out;
   out.rows = v.rows;
   for (std::size_t k = 0; k < names.size(); ++k) {

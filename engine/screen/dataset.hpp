@@ -56,18 +56,10 @@ class Dataset {
   [[nodiscard]] bool has_column(const std::string& name) const;
   // Rows in batch `b`.
   [[nodiscard]] std::size_t batch_rows(std::size_t b) const;
-  // Batches [first, first + count) into out[0..count), reusing the views' storage.
-  // The Parquet column chunks of all of them are decoded side by side on every core
-  // (the values do not depend on the thread count).
-  // skip (optional, per batch, per name): columns not to read; their view entries are
-  // null pointers.
-  void read_views(std::size_t first, std::size_t count, const std::vector<std::string>& names,
-                  std::vector<BatchView>& out,
-                  const std::vector<std::vector<std::uint8_t>>* skip = nullptr) const;
-  // The same one column at a time, for a scan that schedules its own threads: resolve
-  // the names once (InputError for an unknown one), reserve_readers(n) once, then for
-  // each batch begin_view (every entry unread: null pointers) and read_column per
-  // wanted entry. read_column calls with distinct workers (< n) and distinct views may
+  // Batches into views one column at a time, for a scan that schedules its own threads
+  // and reuses the views' storage from batch to batch: resolve the names once
+  // (InputError for an unknown one), reserve_readers(n) once, then for each batch
+  // begin_view (every entry unread: null pointers) and read_column per wanted entry. read_column calls with distinct workers (< n) and distinct views may
   // run concurrently; the pointers of entry k stay valid until it is read into again.
   [[nodiscard]] std::vector<std::size_t> resolve(const std::vector<std::string>& names) const;
   void reserve_readers(std::size_t n) const;

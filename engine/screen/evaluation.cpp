@@ -263,7 +263,7 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
   if (options.metric_bins) {
     // From the file's statistics when it has them; else from the first batch read.
     std::vector<BinScale> scales;
-    for (std::size_t r = 0; r < rule_sets.size() && !scale_known; ++r) {
+    for (std::size_t r = 0; r < rule_sets.size(); ++r) {
       const auto b = data.value_bounds(names[metric_col[r]]);
       if (!b) break;
       scales.push_back(BinScale::covering(b->first, b->second));

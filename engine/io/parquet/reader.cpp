@@ -405,6 +405,7 @@ class ChunkDecoder {
   void data_page(std::span<const std::uint8_t> values, std::span<const std::uint8_t> levels,
                  bool levels_prefixed, std::size_t n, int encoding);
   void indices(std::span<const std::uint8_t> data, std::size_t n, std::size_t dict_size);
+  std::size_t read_levels(std::span<const std::uint8_t> levels, std::size_t n);
   bool direct_page(std::span<const std::uint8_t> in, std::size_t out_size, std::size_t n,
                    int encoding, bool prefixed, std::span<const std::uint8_t> levels);
   template <class T>
@@ -567,6 +568,43 @@ void ChunkDecoder::read_dictionary(std::span<const std::uint8_t> data, std::size
   have_dict_ = true;
 }
 
+// The definition levels of a page's n rows (from row_ on): how many are present.
+// Run by run: a run of defined values costs nothing, and the validity bytes exist only
+// once a NULL has been seen (most columns have none).
+std::size_t ChunkDecoder::read_levels(std::span<const std::uint8_t> lv, std::size_t n) {
+  constexpr std::size_t kLevelBlock = 4096;
+  ws_.levels.resize(kLevelBlock);
+  RleDecoder levels_in(lv, bit_width_of(static_cast<std::uint64_t>(leaf_.max_definition_level)));
+  const auto maxdef = static_cast<std::uint32_t>(leaf_.max_definition_level);
+  const auto validity = [&]() -> std::uint8_t* {
+    if (column_.validity.empty()) column_.validity.assign(rows_, 1);
+    return column_.validity.data() + row_;
+  };
+  std::size_t present = 0;
+  for (std::size_t i = 0; i < n;) {
+    bool repeated = false;
+    std::uint32_t level = 0;
+    const std::size_t k =
+        levels_in.next_values(ws_.levels.data(), std::min(n - i, kLevelBlock), &repeated, &level);
+    if (repeated) {
+      if (level == maxdef)
+        present += k;
+      else
+        std::memset(validity() + i, 0, k);
+    } else {
+      std::size_t defined = 0;
+      for (std::size_t j = 0; j < k; ++j) defined += ws_.levels[j] == maxdef ? 1 : 0;
+      present += defined;
+      if (defined != k) {
+        std::uint8_t* v = validity() + i;
+        for (std::size_t j = 0; j < k; ++j) v[j] = ws_.levels[j] == maxdef ? 1 : 0;
+      }
+    }
+    i += k;
+  }
+  return present;
+}
+
 void ChunkDecoder::data_page(std::span<const std::uint8_t> values,
                              std::span<const std::uint8_t> levels, bool prefixed, std::size_t n,
                              int encoding) {
@@ -586,38 +624,7 @@ void ChunkDecoder::data_page(std::span<const std::uint8_t> values,
       lv = lv.subspan(4, len);
       values = values.subspan(4 + len);
     }
-    // Run by run: a run of defined values costs nothing, and the validity bytes
-    // exist only once a NULL has been seen (most columns have none).
-    constexpr std::size_t kLevelBlock = 4096;
-    ws_.levels.resize(kLevelBlock);
-    RleDecoder levels_in(lv, bit_width_of(static_cast<std::uint64_t>(leaf_.max_definition_level)));
-    const auto maxdef = static_cast<std::uint32_t>(leaf_.max_definition_level);
-    const auto validity = [&]() -> std::uint8_t* {
-      if (column_.validity.empty()) column_.validity.assign(rows_, 1);
-      return column_.validity.data() + row_;
-    };
-    present = 0;
-    for (std::size_t i = 0; i < n;) {
-      bool repeated = false;
-      std::uint32_t level = 0;
-      const std::size_t k =
-          levels_in.next_values(ws_.levels.data(), std::min(n - i, kLevelBlock), &repeated, &level);
-      if (repeated) {
-        if (level == maxdef)
-          present += k;
-        else
-          std::memset(validity() + i, 0, k);
-      } else {
-        std::size_t defined = 0;
-        for (std::size_t j = 0; j < k; ++j) defined += ws_.levels[j] == maxdef ? 1 : 0;
-        present += defined;
-        if (defined != k) {
-          std::uint8_t* v = validity() + i;
-          for (std::size_t j = 0; j < k; ++j) v[j] = ws_.levels[j] == maxdef ? 1 : 0;
-        }
-      }
-      i += k;
-    }
+    present = read_levels(lv, n);
   }
   std::visit(
       [&](auto& out) {
@@ -717,24 +724,9 @@ bool ChunkDecoder::direct_page(std::span<const std::uint8_t> in, std::size_t out
       as_predicted = len == prefix - 4;
       lv = std::span<const std::uint8_t>(head + 4, prefix - 4);
     }
-    // Every level must be the maximum (a present value).
-    if (as_predicted) {
-      RleDecoder dec(lv, level_width);
-      ws_.levels.resize(4096);
-      const auto maxdef = static_cast<std::uint32_t>(leaf_.max_definition_level);
-      for (std::size_t i = 0; i < n && as_predicted;) {
-        bool repeated = false;
-        std::uint32_t level = 0;
-        const std::size_t k = dec.next_values(ws_.levels.data(), std::min<std::size_t>(n - i, 4096),
-                                              &repeated, &level);
-        if (repeated) {
-          as_predicted = level == maxdef;
-        } else {
-          for (std::size_t j = 0; j < k; ++j) as_predicted &= ws_.levels[j] == maxdef;
-        }
-        i += k;
-      }
-    }
+    // Every level must say present (a NULL marks its row; the general path below
+    // then marks it again, the same way).
+    as_predicted = as_predicted && read_levels(lv, n) == n;
     if (!as_predicted) {
       // Not the layout the size suggested: the page as decompressed, through the
       // general path.
