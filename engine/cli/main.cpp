@@ -3,20 +3,40 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <exception>
 #include <string>
 #include <vector>
-#include <exception>
 
 #include "engine/cli/commands.hpp"
 #include "engine/diag/diagnostic.hpp"
 
 namespace {
-bool is_subcommand(const CLI::App& app, const std::string& name) {
-  for (const CLI::App* sub : app.get_subcommands({})) {
-    if (sub->check_name(name)) return true;
+
+struct Command {
+  const char* name;  // as the add function registers it
+  void (*add)(CLI::App&, mountscreen::cli::Dispatch&);
+};
+
+// In the order `screen --help` lists them.
+constexpr Command kCommands[] = {
+    {"analyze", mountscreen::cli::add_analyze_command},
+    {"run", mountscreen::cli::add_screen_command},
+    {"compare", mountscreen::cli::add_compare_command},
+    {"tune", mountscreen::cli::add_tune_command},
+    {"check", mountscreen::cli::add_check_command},
+    {"generate", mountscreen::cli::add_generate_command},
+    {"schema", mountscreen::cli::add_schema_command},
+    {"inspect", mountscreen::cli::add_inspect_command},
+    {"convert", mountscreen::cli::add_convert_command},
+};
+
+const Command* find_command(const std::string& name) {
+  for (const Command& c : kCommands) {
+    if (name == c.name) return &c;
   }
-  return false;
+  return nullptr;
 }
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -25,21 +45,19 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("screen (mountscreen) ") + MOUNTSCREEN_VERSION);
   app.require_subcommand(1);
   cli::Dispatch dispatch;
-  cli::add_analyze_command(app, dispatch);
-  cli::add_screen_command(app, dispatch);
-  cli::add_compare_command(app, dispatch);
-  cli::add_tune_command(app, dispatch);
-  cli::add_check_command(app, dispatch);
-  cli::add_generate_command(app, dispatch);
-  cli::add_schema_command(app, dispatch);
-  cli::add_inspect_command(app, dispatch);
-  cli::add_convert_command(app, dispatch);
 
   // `screen RULES DATA ...` is short for `screen run RULES DATA ...`: when the first
   // argument is neither an option nor a subcommand, insert `run`.
   std::vector<std::string> args(argv + 1, argv + argc);
-  if (!args.empty() && !args[0].empty() && args[0][0] != '-' && !is_subcommand(app, args[0])) {
+  if (!args.empty() && !args[0].empty() && args[0][0] != '-' && find_command(args[0]) == nullptr) {
     args.insert(args.begin(), "run");
+  }
+  // Only the subcommand named is built (building all nine took about half a millisecond
+  // of every short run); without one (--help, --version, nothing) all of them are.
+  if (const Command* named = args.empty() ? nullptr : find_command(args[0])) {
+    named->add(app, dispatch);
+  } else {
+    for (const Command& c : kCommands) c.add(app, dispatch);
   }
   std::reverse(args.begin(), args.end());  // CLI11 takes the arguments last-first
 
