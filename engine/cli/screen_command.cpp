@@ -12,8 +12,8 @@
 #include <vector>
 
 #include "engine/cli/commands.hpp"
-#include "engine/io/output_file.hpp"
 #include "engine/cli/screen_options.hpp"
+#include "engine/io/output_file.hpp"
 #include "engine/report/report.hpp"
 #include "engine/screen/screening.hpp"
 #include "engine/screen/worker_pool.hpp"
@@ -82,7 +82,8 @@ int run(const ScreenCliOptions& opt, bool compare) {
       Diagnostic d;
       d.code = "metric-mismatch";
       d.span.file = s.path;
-      d.message = fmt::format("{} uses metric {}, {} uses {}", s.path, s.metric, sets.front().path, sets.front().metric);
+      d.message = fmt::format("{} uses metric {}, {} uses {}", s.path, s.metric, sets.front().path,
+                              sets.front().metric);
       d.hint = "rule sets compared together must share one metric";
       throw InputError(d);
     }
@@ -93,15 +94,21 @@ int run(const ScreenCliOptions& opt, bool compare) {
   ls.percentile = opt.limit.percentile;
   std::vector<const expr::RuleSet*> ptrs;
   for (const auto& s : sets) ptrs.push_back(&s);
-  const screen::ScreenRun run = screen::run_screen(ptrs, data, ls, !opt.explain.empty());
-  if (!opt.explain.empty()) screen::write_explain(opt.explain, sets.front(), run.rows.front(), data);
+  screen::ScreenOptions so;
+  so.per_row_detail = !opt.explain.empty();
+  so.keep_rows = !opt.explain.empty() || !opt.report.empty();  // both read every row
+  const screen::ScreenRun run = screen::run_screen(ptrs, data, ls, so);
+  if (!opt.explain.empty())
+    screen::write_explain(opt.explain, sets.front(), run.rows.front(), data);
   if (!opt.report.empty()) {
     ro.program_version = MOUNTSCREEN_VERSION;
     io::write_file_atomically(opt.report, report::render_html(run, ptrs, data, ro));
   }
   std::string text;
-  if (opt.format == "json") text = screen::render_json(run.report);
-  else text = compare ? screen::render_compare_text(run.report) : screen::render_text(run.report);
+  if (opt.format == "json")
+    text = screen::render_json(run.report);
+  else
+    text = compare ? screen::render_compare_text(run.report) : screen::render_text(run.report);
   std::fputs(text.c_str(), stdout);
   return kExitOk;
 }
@@ -109,13 +116,17 @@ int run(const ScreenCliOptions& opt, bool compare) {
 void add_common(CLI::App* sub, ScreenCliOptions& o) {
   add_limit_options(sub, o.limit);
   sub->add_option("--set", o.sets, "Override a param: NAME=VALUE (repeatable)");
-  sub->add_option("--format", o.format, "text (default) or json")->check(CLI::IsMember({"text", "json"}));
-  sub->add_option("--report", o.report, "Also write a self-contained HTML report (histograms, scatterplots) to OUT.html");
+  sub->add_option("--format", o.format, "text (default) or json")
+      ->check(CLI::IsMember({"text", "json"}));
+  sub->add_option("--report", o.report,
+                  "Also write a self-contained HTML report (histograms, scatterplots) to OUT.html");
   sub->add_option("--scatter", o.scatter,
-                  "Report scatterplot of columns X,Y (repeatable; default: the first requirement's two quantities)")
+                  "Report scatterplot of columns X,Y (repeatable; default: the first requirement's "
+                  "two quantities)")
       ->type_name("X,Y")
       ->allow_extra_args(false);
-  sub->add_option("--report-max-points", o.report_max_points, "Points per report scatterplot (default 20000)")
+  sub->add_option("--report-max-points", o.report_max_points,
+                  "Points per report scatterplot (default 20000)")
       ->check(CLI::PositiveNumber);
 }
 
@@ -124,13 +135,17 @@ void add_common(CLI::App* sub, ScreenCliOptions& o) {
 void add_screen_command(CLI::App& app, Dispatch& dispatch) {
   auto opt = std::make_shared<ScreenCliOptions>();
   opt->rule_files.resize(1);
-  CLI::App* sub = app.add_subcommand(
-      "run", "Screen a dataset with a rule file (the default: `screen RULES DATA` = `screen run RULES DATA`)");
-  sub->add_option("rules", opt->rule_files[0], "Rule file (.req, see docs/rule-language.md)")->required();
-  sub->add_option("data", opt->data, "Dataset: Parquet file, directory of parts, or CSV")->required();
+  CLI::App* sub = app.add_subcommand("run",
+                                     "Screen a dataset with a rule file (the default: `screen "
+                                     "RULES DATA` = `screen run RULES DATA`)");
+  sub->add_option("rules", opt->rule_files[0], "Rule file (.req, see docs/rule-language.md)")
+      ->required();
+  sub->add_option("data", opt->data, "Dataset: Parquet file, directory of parts, or CSV")
+      ->required();
   add_common(sub, *opt);
   sub->add_option("--explain", opt->explain,
-                  "Write one row per setup (id, included, first failing requirement, margins) to OUT.parquet or OUT.csv");
+                  "Write one row per setup (id, included, first failing requirement, margins) to "
+                  "OUT.parquet or OUT.csv");
   sub->callback([opt, &dispatch] { dispatch.run = [opt] { return run(*opt, false); }; });
 }
 
@@ -139,7 +154,9 @@ void add_compare_command(CLI::App& app, Dispatch& dispatch) {
   auto files = std::make_shared<std::vector<std::string>>();
   CLI::App* sub = app.add_subcommand(
       "compare", "Compare rule sets on one dataset at one limit threshold (the paper's Table 2)");
-  sub->add_option("files", *files, "A.req B.req ... DATA (the last argument is the dataset)")->required()->expected(-3);
+  sub->add_option("files", *files, "A.req B.req ... DATA (the last argument is the dataset)")
+      ->required()
+      ->expected(-3);
   add_common(sub, *opt);
   sub->callback([opt, files, &dispatch] {
     dispatch.run = [opt, files] {

@@ -35,6 +35,10 @@ struct Worker {
   std::vector<std::uint16_t> n_failed;                  // per row of a batch
   std::vector<MetricBinCounter> bins;                   // per rule set, when asked
   std::size_t rows_binned = 0;                          // since the bins were last flushed
+  // Without kept rows: one program batch's metric and flags, and the gathered rows.
+  RowVector<double> metric;
+  RowVector<std::uint8_t> flags;
+  std::vector<GatheredBins> gathered;  // per rule set
 };
 
 // A worker's 32-bit bin counts are added into the totals before they could overflow.
@@ -53,15 +57,15 @@ BinScale metric_scale(const BatchView& view, std::size_t column) {
   return lo <= hi ? BinScale::covering(lo, hi) : BinScale{};
 }
 
-// Turns one program batch into the per-row outputs at `rows[offset..)` and the counts.
-void record(const expr::BatchOutput& res, std::size_t n, const double* metric, std::size_t offset,
-            const BatchView& view, std::size_t view_start, int id_column, std::int64_t row_base,
-            bool detail, RuleSetRows& rows, std::vector<std::int64_t>& fails,
-            std::vector<std::int64_t>& alone, std::vector<std::uint16_t>& n_failed) {
+// Turns one program batch into per-row metric values `m` and flags, the counts, and
+// (detail) the per-row outputs at `rows[offset..)`.
+void record(const expr::BatchOutput& res, std::size_t n, const double* metric, double* m,
+            std::uint8_t* flags, std::size_t offset, const BatchView& view, std::size_t view_start,
+            int id_column, std::int64_t row_base, bool detail, RuleSetRows& rows,
+            std::vector<std::int64_t>& fails, std::vector<std::int64_t>& alone,
+            std::vector<std::uint16_t>& n_failed) {
   const std::uint8_t* valid = res.valid.data();
   const std::uint8_t* included = res.included.data();
-  double* m = rows.metric.data() + offset;
-  std::uint8_t* flags = rows.flags.data() + offset;
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   for (std::size_t i = 0; i < n; ++i) m[i] = valid[i] != 0 ? metric[i] : kNaN;
   for (std::size_t i = 0; i < n; ++i) {
@@ -116,6 +120,11 @@ void record(const expr::BatchOutput& res, std::size_t n, const double* metric, s
 
 std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_sets,
                                   const Dataset& data, const EvaluateOptions& options) {
+  if (!options.keep_rows && (!options.metric_bins || !options.gather || options.per_row_detail)) {
+    throw std::logic_error(
+        "evaluate: without kept rows, metric bins and a gather chooser are needed, and no "
+        "per-row detail");
+  }
   // The union of the columns every rule set reads.
   std::vector<std::string> names;
   std::map<std::string, std::size_t> index;
@@ -157,8 +166,11 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
     const std::size_t nq = rule_sets[r]->requirements.size();
     out[r].fails.assign(nq, 0);
     out[r].alone.assign(nq, 0);
-    out[r].metric.resize(n);
-    out[r].flags.resize(n);
+    out[r].n_rows = n;
+    if (options.keep_rows) {
+      out[r].metric.resize(n);
+      out[r].flags.resize(n);
+    }
     if (options.per_row_detail) {
       out[r].first_failing.resize(n);
       out[r].ids.resize(n);
@@ -170,12 +182,30 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
       static_cast<std::size_t>(options.threads > 0 ? static_cast<unsigned>(options.threads) : hw);
   std::vector<Worker> workers(threads);
   for (Worker& w : workers) {
+    std::size_t max_batch = 0;
     for (std::size_t r = 0; r < rule_sets.size(); ++r) {
       w.programs.emplace_back(*rule_sets[r]);
       w.fails.emplace_back(rule_sets[r]->requirements.size(), 0);
       w.alone.emplace_back(rule_sets[r]->requirements.size(), 0);
+      max_batch = std::max(max_batch, w.programs.back().max_batch());
+    }
+    if (!options.keep_rows) {
+      w.metric.resize(max_batch);
+      w.flags.resize(max_batch);
+      w.gathered.resize(rule_sets.size());
     }
   }
+  // Without kept rows, the first batch's metric and flags are kept until the gather
+  // chooser has seen them (the later batches wait for its choice: `gather_pending`).
+  const std::size_t first_rows = n_batches > 0 ? batch_offset[1] : 0;
+  std::vector<RowVector<double>> first_metric(options.keep_rows ? 0 : rule_sets.size());
+  std::vector<RowVector<std::uint8_t>> first_flags(first_metric.size());
+  for (std::size_t r = 0; r < first_metric.size(); ++r) {
+    first_metric[r].resize(first_rows);
+    first_flags[r].resize(first_rows);
+  }
+  std::vector<std::vector<std::uint8_t>> taken(rule_sets.size());  // per rule set, per bin
+  std::vector<std::vector<SlotSpan>> spans(rule_sets.size());      // the same, as runs
 
   // What the statistics decide per batch (per rule set, per requirement; empty:
   // nothing) and which columns each batch leaves unread: known before any data is.
@@ -250,10 +280,12 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
   std::size_t next_chunk = 0;  // the next chunk to hand out
   std::vector<Piece> ready;    // pieces to evaluate, taken from the front
   std::size_t next_ready = 0;
-  std::vector<std::size_t> held;  // decoded batches waiting for the metric's bin scale
+  std::vector<std::size_t> held;  // decoded batches waiting for the bin scale or the gather choice
   bool scale_known = !options.metric_bins;
-  std::size_t slots_done = 0;  // batches evaluated
-  bool stop = false;           // an error: hand out nothing more
+  bool gather_pending = !options.keep_rows;  // the chooser has not seen the first batch yet
+  bool choose_now = false;                   // the first batch is evaluated: choose
+  std::size_t slots_done = 0;                // batches evaluated
+  bool stop = false;                         // an error: hand out nothing more
   std::vector<std::exception_ptr> chunk_errors(chunks.size());
   std::exception_ptr eval_error;
   std::mutex mutex, bins_mutex;
@@ -275,6 +307,12 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
       scale_known = true;
     }
   }
+  // With the lock held: a batch's evaluation is over.
+  const auto finished = [&](std::size_t si) {
+    free_slots.push_back(si);
+    ++slots_done;
+    if (gather_pending && slot_pool[si].batch == 0) choose_now = true;
+  };
   // With the lock held: makes a decoded batch's pieces ready (all of them at once, in
   // row order).
   const auto publish = [&](std::size_t si) {
@@ -283,28 +321,81 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
       ready.push_back({si, a, std::min(slot.view.rows, a + kPieceRows)});
       ++slot.pieces_left;
     }
-    if (slot.pieces_left == 0) {  // an empty batch
-      free_slots.push_back(si);
-      ++slots_done;
+    if (slot.pieces_left == 0) finished(si);  // an empty batch
+  };
+  // With the lock held: publishes the held batches that may now be evaluated. The first
+  // batch needs the bins' scale; the others also the gather choice, made from it.
+  const auto release_held = [&] {
+    std::size_t kept = 0;
+    for (const std::size_t h : held) {
+      if (scale_known && (!gather_pending || slot_pool[h].batch == 0)) {
+        publish(h);
+      } else {
+        held[kept++] = h;
+      }
     }
+    held.resize(kept);
   };
   // With the lock held: a batch's last chunk is decoded.
   const auto decoded = [&](std::size_t si) {
-    if (scale_known) {
-      publish(si);
-      return;
-    }
     held.push_back(si);
-    if (slot_pool[si].batch != 0) return;
-    // The first batch sets the bins' scale; the batches decoded before it wait.
-    const BatchView& v = slot_pool[si].view;
-    for (std::size_t r = 0; r < rule_sets.size(); ++r) {
-      const BinScale sc = metric_scale(v, metric_col[r]);
-      for (Worker& w : workers) w.bins.emplace_back(sc);
+    if (!scale_known && slot_pool[si].batch == 0) {
+      // The first batch sets the bins' scale; the batches decoded before it wait.
+      const BatchView& v = slot_pool[si].view;
+      for (std::size_t r = 0; r < rule_sets.size(); ++r) {
+        const BinScale sc = metric_scale(v, metric_col[r]);
+        for (Worker& w : workers) w.bins.emplace_back(sc);
+      }
+      scale_known = true;
     }
-    scale_known = true;
-    for (const std::size_t h : held) publish(h);
-    held.clear();
+    release_held();
+  };
+  // Without the lock, by the one thread that set choose_now: the chooser sees the first
+  // batch, then that batch's rows in the chosen bins are gathered (the later batches
+  // gather theirs while they are evaluated).
+  const auto choose = [&](Worker& w) {
+    std::vector<MetricSample> samples;
+    for (std::size_t r = 0; r < rule_sets.size(); ++r) {
+      samples.push_back(
+          {first_metric[r].data(), first_flags[r].data(), first_rows, w.bins[r].scale()});
+    }
+    const std::vector<std::vector<KeyRange>> ranges = options.gather(samples);
+    if (ranges.size() != rule_sets.size()) {
+      throw std::logic_error("evaluate: the gather chooser must give every rule set its ranges");
+    }
+    for (std::size_t r = 0; r < rule_sets.size(); ++r) {
+      taken[r] = bins_reached(w.bins[r].scale(), ranges[r]);
+      spans[r] = slot_spans(taken[r]);
+      gather_rows(w.bins[r].scale(), first_metric[r].data(), first_flags[r].data(), first_rows,
+                  spans[r], w.gathered[r]);
+      first_metric[r] = {};
+      first_flags[r] = {};
+    }
+  };
+  // With the lock held (taken by `lock`): runs the choice when it is due, then lets the
+  // later batches go.
+  const auto choose_if_due = [&](Worker& w, std::unique_lock<std::mutex>& lock) {
+    if (!choose_now) return;
+    choose_now = false;
+    lock.unlock();
+    choose(w);
+    lock.lock();
+    gather_pending = false;
+    release_held();
+    wake.notify_all();
+  };
+  // choose_if_due; an error in it stops the scan like any other (false).
+  const auto choose_or_stop = [&](Worker& w, std::unique_lock<std::mutex>& lock) {
+    try {
+      choose_if_due(w, lock);
+      return true;
+    } catch (...) {
+      if (!lock.owns_lock()) lock.lock();
+      if (!eval_error) eval_error = std::current_exception();
+      stop = true;
+      wake.notify_all();
+      return false;
+    }
   };
 
   const auto work = [&](std::size_t t) {
@@ -334,12 +425,24 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
                                                                   : nullptr);
               }
               prog.run(in, w.result, decided[b][r]);
-              record(w.result, rows, view.values[metric_col[r]] + start, base + start, view, start,
-                     id_column, static_cast<std::int64_t>(base), options.per_row_detail, out[r],
-                     w.fails[r], w.alone[r], w.n_failed);
-              if (options.metric_bins) {
-                w.bins[r].add(out[r].metric.data() + base + start,
-                              out[r].flags.data() + base + start, rows);
+              // The row outputs: kept, or the first batch's (for the chooser), or scratch.
+              double* m = w.metric.data();
+              std::uint8_t* f = w.flags.data();
+              if (options.keep_rows) {
+                m = out[r].metric.data() + base + start;
+                f = out[r].flags.data() + base + start;
+              } else if (b == 0) {
+                m = first_metric[r].data() + start;
+                f = first_flags[r].data() + start;
+              }
+              record(w.result, rows, view.values[metric_col[r]] + start, m, f, base + start, view,
+                     start, id_column, static_cast<std::int64_t>(base), options.per_row_detail,
+                     out[r], w.fails[r], w.alone[r], w.n_failed);
+              if (!options.metric_bins) continue;
+              if (!options.keep_rows && b != 0) {
+                w.bins[r].add(m, f, rows, spans[r], &w.gathered[r]);
+              } else {
+                w.bins[r].add(m, f, rows);
               }
             }
           }
@@ -358,10 +461,10 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
           break;
         }
         if (--slot.pieces_left == 0) {
-          free_slots.push_back(piece.slot);
-          ++slots_done;
+          finished(piece.slot);
           wake.notify_all();
         }
+        if (!choose_or_stop(w, lock)) break;
         continue;
       }
       if (next_chunk < chunks.size()) {
@@ -400,6 +503,7 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
           decoded(static_cast<std::size_t>(si));
           wake.notify_all();
         }
+        if (!choose_or_stop(w, lock)) break;  // an empty first batch is finished when published
         continue;
       }
       wake.wait(lock);
@@ -414,6 +518,18 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
   if (eval_error) std::rethrow_exception(eval_error);
   for (Worker& w : workers) {
     for (std::size_t r = 0; r < w.bins.size(); ++r) w.bins[r].flush_into(out[r].bins);
+  }
+  if (!options.keep_rows) {
+    // The gathered rows in worker order: the order inside a bin changes no result.
+    for (std::size_t r = 0; r < rule_sets.size(); ++r) {
+      GatheredBins& g = out[r].gathered;
+      g.taken = std::move(taken[r]);
+      if (g.taken.empty()) g.taken.assign(kMetricBins + 1, 0);  // no batch: nothing to gather
+      for (const Worker& w : workers) {
+        g.values.insert(g.values.end(), w.gathered[r].values.begin(), w.gathered[r].values.end());
+        g.slots.insert(g.slots.end(), w.gathered[r].slots.begin(), w.gathered[r].slots.end());
+      }
+    }
   }
   if (options.metric_bins && n_batches == 0) {
     for (std::size_t r = 0; r < rule_sets.size(); ++r)

@@ -5,12 +5,13 @@
 // of rows, with no barrier between batches; at most threads + 1 batches of the
 // projected columns are held at once. Each piece writes its own slice of the per-row
 // outputs and the per-requirement counts are integer sums, so the result is the same
-// for any thread count; of several damaged chunks, the first in file order is reported. A requirement that a batch's column statistics decide (always
-// or never holds, no NaN possible) is not evaluated there, and a column that only such
-// requirements read is not even read.
+// for any thread count; of several damaged chunks, the first in file order is reported. A
+// requirement that a batch's column statistics decide (always or never holds, no NaN possible) is
+// not evaluated there, and a column that only such requirements read is not even read.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -52,14 +53,31 @@ inline constexpr std::uint8_t kIncluded = 2;
 
 // The per-row outcome of one rule set.
 struct RuleSetRows {
-  RowVector<double> metric;         // per row, NaN when the row is invalid
-  RowVector<std::uint8_t> flags;    // per row: kValid | kIncluded
+  std::size_t n_rows = 0;           // rows evaluated
+  RowVector<double> metric;         // per row, NaN when the row is invalid (empty: not kept)
+  RowVector<std::uint8_t> flags;    // per row: kValid | kIncluded (empty: not kept)
   std::vector<std::int64_t> fails;  // per requirement: valid rows it fails
   std::vector<std::int64_t> alone;  // per requirement: valid rows it alone excludes
   std::vector<std::int32_t> first_failing;  // per row (when asked): requirement index or -1
-  std::vector<std::int64_t> ids;    // per row (when asked): the `id` column, else the row index
-  MetricBins bins;                  // when asked (EvaluateOptions::metric_bins)
+  std::vector<std::int64_t> ids;  // per row (when asked): the `id` column, else the row index
+  MetricBins bins;                // when asked (EvaluateOptions::metric_bins)
+  GatheredBins gathered;          // when the rows are not kept (EvaluateOptions::keep_rows)
 };
+
+// One batch's metric values and flags for one rule set, in its bins' scale: what a
+// GatherChooser sees of the first batch.
+struct MetricSample {
+  const double* metric = nullptr;       // per row (any value where the row is invalid)
+  const std::uint8_t* flags = nullptr;  // per row: kValid | kIncluded
+  std::size_t rows = 0;
+  BinScale scale;
+};
+
+// Given the first batch of every rule set, the metric key ranges whose valid rows the
+// scan must keep, per rule set. Called once, by one thread, before any later batch is
+// evaluated.
+using GatherChooser =
+    std::function<std::vector<std::vector<KeyRange>>(const std::vector<MetricSample>&)>;
 
 // What a scan read and what the row-group statistics spared it.
 struct ScanStats {
@@ -75,13 +93,19 @@ struct EvaluateOptions {
   // Decide requirements from row-group statistics where they can be (the results are
   // the same either way; see Dataset::column_ranges and expr::truth_of).
   bool use_statistics = true;
-  ScanStats* stats = nullptr;   // filled when given
+  ScanStats* stats = nullptr;  // filled when given
   // Count the valid rows per metric bin while evaluating (RuleSetRows::bins), for
   // BinnedMetric's thresholds without further passes over every row.
   bool metric_bins = false;
+  // Keep every row's metric and flags (RuleSetRows::metric, flags). Without them (9 bytes
+  // a row less, and nothing to pass over afterwards) the scan keeps the bins' counts and
+  // the rows of the bins `gather` chooses from the first batch (RuleSetRows::gathered):
+  // needs metric_bins and `gather`, and excludes per_row_detail.
+  bool keep_rows = true;
+  GatherChooser gather;
 };
 
-std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_sets, const Dataset& data,
-                                  const EvaluateOptions& options = {});
+std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_sets,
+                                  const Dataset& data, const EvaluateOptions& options = {});
 
 }  // namespace mountscreen::screen

@@ -1,6 +1,8 @@
 #include "engine/screen/metric_bins.hpp"
 
 #include <algorithm>
+#include <cstring>
+#include <optional>
 
 #include "engine/expr/vector_clones.hpp"
 #include "engine/screen/evaluation.hpp"
@@ -16,6 +18,83 @@ BinScale BinScale::covering(double min, double max) {
   return s;
 }
 
+KeyRange BinScale::keys_of(std::size_t b) const {
+  constexpr std::uint64_t kMax = ~std::uint64_t{0};
+  // The first key of bin i, or none when it lies past the largest key (the bin is empty).
+  const auto first_key = [&](std::uint64_t i) -> std::optional<std::uint64_t> {
+    if (i > (kMax >> shift)) return std::nullopt;
+    const std::uint64_t offset = i << shift;
+    if (offset > kMax - lo) return std::nullopt;
+    return lo + offset;
+  };
+  KeyRange r;
+  if (b > 0) {
+    const auto first = first_key(b);
+    if (!first) return {1, 0};
+    r.lo = *first;
+  }
+  if (b + 1 < kMetricBins) {
+    if (const auto next = first_key(b + 1)) r.hi = *next - 1;
+  }
+  return r;
+}
+
+std::vector<std::uint8_t> bins_reached(const BinScale& scale, const std::vector<KeyRange>& ranges) {
+  std::vector<std::uint8_t> taken(kMetricBins + 1, 0);
+  for (const KeyRange& r : ranges) {
+    if (r.lo > r.hi) continue;
+    const std::size_t last = scale.bin_of_key(r.hi);
+    for (std::size_t b = scale.bin_of_key(r.lo); b <= last; ++b) taken[b] = 1;
+  }
+  return taken;
+}
+
+namespace {
+
+// Per row of a block, 1 when its slot lies in `spans`: branch-free, vectorised.
+MS_VECTOR_CLONES void hits_of(const std::uint32_t* slot, std::size_t m,
+                              std::span<const SlotSpan> spans, std::uint8_t* hit) {
+  for (std::size_t i = 0; i < m; ++i) hit[i] = 0;
+  for (const SlotSpan& s : spans) {
+    const std::uint32_t lo = s.lo, size = s.size;
+    for (std::size_t i = 0; i < m; ++i) hit[i] |= slot[i] - lo < size ? 1 : 0;
+  }
+}
+
+// The rows of one block (their slots from bin_slots) that lie in `spans`. Few do (the
+// bins near a threshold): eight rows at a time are skipped when none of them does.
+void gather_block(const std::uint32_t* slot, const double* metric, std::size_t m,
+                  std::span<const SlotSpan> spans, GatheredBins& out) {
+  if (spans.empty()) return;
+  alignas(8) std::uint8_t hit[kSlotBlock] = {};
+  hits_of(slot, m, spans, hit);
+  for (std::size_t w = 0; w < m; w += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, hit + w, 8);
+    if (word == 0) continue;
+    for (std::size_t i = w; i < std::min(m, w + 8); ++i) {
+      if (hit[i] == 0) continue;
+      out.values.push_back(metric[i]);
+      out.slots.push_back(slot[i]);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<SlotSpan> slot_spans(const std::vector<std::uint8_t>& taken) {
+  std::vector<SlotSpan> spans;
+  for (std::size_t b = 0; b < std::min(taken.size(), kMetricBins); ++b) {
+    if (taken[b] == 0) continue;
+    std::size_t e = b;
+    while (e + 1 < std::min(taken.size(), kMetricBins) && taken[e + 1] != 0) ++e;
+    spans.push_back(
+        {static_cast<std::uint32_t>(2 * b), static_cast<std::uint32_t>(2 * (e - b + 1))});
+    b = e;
+  }
+  return spans;
+}
+
 MS_VECTOR_CLONES void bin_slots(const BinScale& scale, const double* x, const std::uint8_t* f,
                                 std::size_t n, std::uint32_t* slot) {
   const BinScale s = scale;  // in registers: the stores below cannot change it
@@ -27,13 +106,25 @@ MS_VECTOR_CLONES void bin_slots(const BinScale& scale, const double* x, const st
   }
 }
 
-void MetricBinCounter::add(const double* metric, const std::uint8_t* flags, std::size_t n) {
+void MetricBinCounter::add(const double* metric, const std::uint8_t* flags, std::size_t n,
+                           std::span<const SlotSpan> spans, GatheredBins* out) {
   std::uint32_t* c = counts_.data();
   std::uint32_t slot[kSlotBlock];
   for (std::size_t start = 0; start < n; start += kSlotBlock) {
     const std::size_t m = std::min(kSlotBlock, n - start);
     bin_slots(scale_, metric + start, flags + start, m, slot);
     for (std::size_t i = 0; i < m; ++i) ++c[slot[i]];
+    if (out != nullptr) gather_block(slot, metric + start, m, spans, *out);
+  }
+}
+
+void gather_rows(const BinScale& scale, const double* metric, const std::uint8_t* flags,
+                 std::size_t n, std::span<const SlotSpan> spans, GatheredBins& out) {
+  std::uint32_t slot[kSlotBlock];
+  for (std::size_t start = 0; start < n; start += kSlotBlock) {
+    const std::size_t m = std::min(kSlotBlock, n - start);
+    bin_slots(scale, metric + start, flags + start, m, slot);
+    gather_block(slot, metric + start, m, spans, out);
   }
 }
 

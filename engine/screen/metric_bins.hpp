@@ -12,6 +12,7 @@
 #include <bit>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace mountscreen::screen {
@@ -28,6 +29,12 @@ inline std::uint64_t order_key(double v) {
 inline constexpr int kMetricBinBits = 14;
 inline constexpr std::size_t kMetricBins = std::size_t{1} << kMetricBinBits;
 
+// An interval of order keys, both ends included.
+struct KeyRange {
+  std::uint64_t lo = 0, hi = ~std::uint64_t{0};
+  bool operator==(const KeyRange&) const = default;
+};
+
 // bin(v) = (key(v) - lo) >> shift, clamped to [0, kMetricBins): monotone in v for
 // every scale, so any scale is correct; one that spans the data's range spreads the
 // values (the order keys are roughly logarithmic in |v|).
@@ -39,10 +46,14 @@ struct BinScale {
   static BinScale covering(double min, double max);
   [[nodiscard]] std::size_t bin(double v) const {
     // + 0.0: -0.0 and +0.0 compare equal, so they must share a bin.
-    const std::uint64_t k = order_key(v + 0.0);
+    return bin_of_key(order_key(v + 0.0));
+  }
+  [[nodiscard]] std::size_t bin_of_key(std::uint64_t k) const {
     const std::uint64_t d = (k >= lo ? k - lo : 0) >> shift;
     return d < kMetricBins ? static_cast<std::size_t>(d) : kMetricBins - 1;
   }
+  // The order keys bin `b` holds, both ends included (the edge bins reach 0 and 2^64 - 1).
+  [[nodiscard]] KeyRange keys_of(std::size_t b) const;
   bool operator==(const BinScale&) const = default;
 };
 
@@ -54,12 +65,38 @@ struct MetricBins {
   [[nodiscard]] bool built() const { return !included.empty(); }
 };
 
+// The valid rows of chosen bins, kept by a scan that keeps no per-row metric (see
+// EvaluateOptions::keep_rows): every such row's value and slot (2 * bin + included).
+struct GatheredBins {
+  std::vector<std::uint8_t> taken;  // per bin (kMetricBins): 1 when its rows are all here
+  std::vector<double> values;
+  std::vector<std::uint32_t> slots;
+
+  [[nodiscard]] bool has(std::size_t bin) const { return !taken.empty() && taken[bin] != 0; }
+};
+
+// Per bin, whether any of `ranges` (read in `scale`) reaches it; kMetricBins + 1 entries,
+// the last (the invalid rows' slot, see bin_slots) always 0.
+std::vector<std::uint8_t> bins_reached(const BinScale& scale, const std::vector<KeyRange>& ranges);
+
 // Per row: 2 * bin + included for a valid row, kInvalidSlot for another; rows a block
 // (at most kSlotBlock) at a time, vectorised.
 inline constexpr std::uint32_t kInvalidSlot = 2 * kMetricBins;
 inline constexpr std::size_t kSlotBlock = 256;
 void bin_slots(const BinScale& scale, const double* metric, const std::uint8_t* flags,
                std::size_t n, std::uint32_t* slot);
+
+// A run of taken bins as the slots of their rows: slot s is in it when s - lo < size
+// (unsigned; the invalid rows' slot never is).
+struct SlotSpan {
+  std::uint32_t lo = 0, size = 0;
+};
+// The maximal runs of bins `taken` (bins_reached) marks.
+std::vector<SlotSpan> slot_spans(const std::vector<std::uint8_t>& taken);
+
+// Appends to `out` the valid rows of `n` whose bins lie in `spans`.
+void gather_rows(const BinScale& scale, const double* metric, const std::uint8_t* flags,
+                 std::size_t n, std::span<const SlotSpan> spans, GatheredBins& out);
 
 // A worker's counts while it evaluates: 32-bit, interleaved [2 * bin + included], one
 // more slot for the invalid rows (so the loop has no branch); added into MetricBins
@@ -68,7 +105,10 @@ class MetricBinCounter {
  public:
   explicit MetricBinCounter(BinScale scale) : scale_(scale), counts_(2 * kMetricBins + 1, 0) {}
   // `metric` per row (any value where the row is invalid), `flags` kValid | kIncluded.
-  void add(const double* metric, const std::uint8_t* flags, std::size_t n);
+  // With `spans`, the valid rows of their bins are also appended to `out`.
+  void add(const double* metric, const std::uint8_t* flags, std::size_t n,
+           std::span<const SlotSpan> spans = {}, GatheredBins* out = nullptr);
+  [[nodiscard]] const BinScale& scale() const { return scale_; }
   // Adds the counts into `out` (sized on first use) and clears them.
   void flush_into(MetricBins& out);
 

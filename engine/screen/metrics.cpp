@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <fmt/format.h>
+
 #include "engine/screen/worker_pool.hpp"
 
 namespace mountscreen::screen {
@@ -35,14 +37,16 @@ Counts count(const RuleSetRows& rows) {
 namespace {
 
 // bt: acceptable rows (valid, metric <= t); included_ok: those of them included.
-AtThreshold at_from_counts(double t, std::int64_t bt, std::int64_t included, std::int64_t included_ok) {
+AtThreshold at_from_counts(double t, std::int64_t bt, std::int64_t included,
+                           std::int64_t included_ok) {
   AtThreshold a;
   a.threshold = t;
   a.bt = bt;
   a.at_i = included - included_ok;
   a.bt_e = bt - included_ok;
   a.rpi = a.bt > 0 ? static_cast<double>(a.at_i + a.bt_e) / static_cast<double>(a.bt) : kNaN;
-  a.precision = included > 0 ? static_cast<double>(included_ok) / static_cast<double>(included) : kNaN;
+  a.precision =
+      included > 0 ? static_cast<double>(included_ok) / static_cast<double>(included) : kNaN;
   a.recall = a.bt > 0 ? static_cast<double>(included_ok) / static_cast<double>(a.bt) : kNaN;
   return a;
 }
@@ -93,7 +97,8 @@ Switchover switchover(const RuleSetRows& rows) {
     return s;
   }
   s.defined = true;
-  s.at = at_threshold(rows, select_metric(rows, kValid, static_cast<std::size_t>(c.included - 1)).first);
+  s.at = at_threshold(rows,
+                      select_metric(rows, kValid, static_cast<std::size_t>(c.included - 1)).first);
   return s;
 }
 
@@ -220,10 +225,51 @@ double included_percentile(const RuleSetRows& rows, double p) {
 
 // ---- BinnedMetric ----
 
+Counts sample_counts(const MetricSample& sample) {
+  Counts c;
+  c.total = static_cast<std::int64_t>(sample.rows);
+  for (std::size_t i = 0; i < sample.rows; ++i) {
+    c.valid += sample.flags[i] & kValid;
+    c.included += (sample.flags[i] & kIncluded) >> 1;
+  }
+  c.invalid = c.total - c.valid;
+  c.excluded = c.valid - c.included;
+  return c;
+}
+
+KeyRange estimate_rank_keys(const MetricSample& sample, std::uint8_t need, double share) {
+  MetricBinCounter counter(sample.scale);
+  counter.add(sample.metric, sample.flags, sample.rows);
+  MetricBins bins;
+  counter.flush_into(bins);
+  const auto in_bin = [&](std::size_t b) {
+    return (need & kIncluded) != 0 ? bins.included[b] : bins.included[b] + bins.excluded[b];
+  };
+  std::int64_t m = 0;
+  for (std::size_t b = 0; b < kMetricBins; ++b) m += in_bin(b);
+  if (m == 0) return {};
+  // The sample's rank of a share p errs by sqrt(p (1 - p) / m) (at most 0.5 / sqrt(m)); a
+  // share itself estimated from the sample (the switch-over's) errs as much again.
+  const double md = static_cast<double>(m);
+  const double d = 8.0 * std::sqrt(0.5 / md) + 2.0 / md;
+  const auto bin_of_rank = [&](double s) {
+    const auto k = static_cast<std::int64_t>(std::clamp(std::floor(s * md), 0.0, md - 1.0));
+    std::int64_t before = 0;
+    std::size_t b = 0;
+    while (b + 1 < kMetricBins && before + in_bin(b) <= k) before += in_bin(b++);
+    return b;
+  };
+  KeyRange r;
+  if (share - d > 0.0) r.lo = sample.scale.keys_of(bin_of_rank(share - d)).lo;
+  if (share + d < 1.0) r.hi = sample.scale.keys_of(bin_of_rank(share + d)).hi;
+  return r;
+}
+
 BinnedMetric::BinnedMetric(const RuleSetRows& rows, int threads)
     : rows_(rows), bins_(rows.bins), threads_(threads), slot_(kMetricBins, -1) {
-  if (!bins_.built()) throw std::logic_error("BinnedMetric: the rows were evaluated without metric bins");
-  counts_.total = static_cast<std::int64_t>(rows.flags.size());
+  if (!bins_.built())
+    throw std::logic_error("BinnedMetric: the rows were evaluated without metric bins");
+  counts_.total = static_cast<std::int64_t>(rows.n_rows);
   for (std::size_t b = 0; b < kMetricBins; ++b) {
     counts_.included += bins_.included[b];
     counts_.excluded += bins_.excluded[b];
@@ -240,7 +286,8 @@ BinnedMetric::Rank BinnedMetric::locate(std::uint8_t need, std::size_t k) const 
   Rank r;
   std::int64_t before = 0;
   const auto rank = static_cast<std::int64_t>(k);
-  while (r.bin + 1 < kMetricBins && before + count_in(r.bin, need) <= rank) before += count_in(r.bin++, need);
+  while (r.bin + 1 < kMetricBins && before + count_in(r.bin, need) <= rank)
+    before += count_in(r.bin++, need);
   r.within = static_cast<std::size_t>(rank - before);
   r.next = r.bin + 1;
   while (r.next < kMetricBins && count_in(r.next, need) == 0) ++r.next;
@@ -255,7 +302,9 @@ void BinnedMetric::want_rank(const Rank& r, std::uint8_t need) {
   }
 }
 
-void BinnedMetric::want_select(std::uint8_t need, std::size_t k) { want_rank(locate(need, k), need); }
+void BinnedMetric::want_select(std::uint8_t need, std::size_t k) {
+  want_rank(locate(need, k), need);
+}
 
 void BinnedMetric::want_at(double t) {
   if (!std::isnan(t)) wanted_.push_back(bins_.scale.bin(t));
@@ -267,7 +316,8 @@ void BinnedMetric::want_included_percentile(double p) {
 }
 
 void BinnedMetric::want_switchover() {
-  if (switchover_undefined(counts_) == nullptr) want_select(kValid, static_cast<std::size_t>(counts_.included - 1));
+  if (switchover_undefined(counts_) == nullptr)
+    want_select(kValid, static_cast<std::size_t>(counts_.included - 1));
 }
 
 void BinnedMetric::open(std::size_t bin) {
@@ -277,6 +327,17 @@ void BinnedMetric::open(std::size_t bin) {
     if (slot_[b] < 0 && std::find(todo.begin(), todo.end(), b) == todo.end()) todo.push_back(b);
   }
   wanted_.clear();
+  // An empty bin opens without a pass.
+  std::size_t kept = 0;
+  for (const std::size_t b : todo) {
+    if (count_in(b, kValid) != 0) {
+      todo[kept++] = b;
+    } else {
+      slot_[b] = static_cast<std::int32_t>(opened_.size());
+      opened_.emplace_back();
+    }
+  }
+  todo.resize(kept);
   if (todo.empty()) return;
   std::vector<std::uint8_t> take(kMetricBins + 1, 0);  // + 1: the invalid rows' slot
   for (std::size_t i = 0; i < todo.size(); ++i) {
@@ -284,12 +345,30 @@ void BinnedMetric::open(std::size_t bin) {
     slot_[todo[i]] = static_cast<std::int32_t>(opened_.size() + i);
   }
   opened_.resize(opened_.size() + todo.size());
+  if (!rows_.gathered.taken.empty()) {
+    // Rows not kept: the bins come from the rows the scan gathered, if it gathered them.
+    for (const std::size_t b : todo) {
+      if (!rows_.gathered.has(b)) {
+        throw GatherMiss(fmt::format("metric bin {} was not gathered during the scan", b));
+      }
+    }
+    const GatheredBins& g = rows_.gathered;
+    for (std::size_t i = 0; i < g.values.size(); ++i) {
+      const std::size_t b = g.slots[i] >> 1;
+      if (take[b] == 0) continue;
+      Opened& o = opened_[static_cast<std::size_t>(slot_[b])];
+      o.values.push_back(g.values[i]);
+      o.included.push_back(static_cast<std::uint8_t>(g.slots[i] & 1U));
+    }
+    return;
+  }
   // One pass over the rows, cut into a part per core; the parts' values are appended
   // in part order (the order inside a bin does not change any result anyway).
   const std::size_t n = rows_.flags.size();
   const unsigned hw = std::max(1U, std::thread::hardware_concurrency());
-  const std::size_t parts = std::clamp<std::size_t>(threads_ > 0 ? static_cast<std::size_t>(threads_) : hw, 1,
-                                                    std::max<std::size_t>(1, n / (std::size_t{1} << 16)));
+  const std::size_t parts =
+      std::clamp<std::size_t>(threads_ > 0 ? static_cast<std::size_t>(threads_) : hw, 1,
+                              std::max<std::size_t>(1, n / (std::size_t{1} << 16)));
   std::vector<std::vector<Opened>> found(parts, std::vector<Opened>(todo.size()));
   const std::size_t first_slot = opened_.size() - todo.size();
   const auto gather = [&, scale = bins_.scale](std::size_t part) {

@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -58,6 +59,24 @@ double included_percentile(const RuleSetRows& rows, double p);
 // bucket that holds rank k: a few linear passes without copying every value.
 std::pair<double, double> select_metric(const RuleSetRows& rows, std::uint8_t need, std::size_t k);
 
+// Raised by BinnedMetric over rows evaluated without kept rows (EvaluateOptions::keep_rows)
+// when a result needs a bin the scan did not gather: the first batch misled the chooser
+// (rows sorted by the metric, say). The caller evaluates again, keeping the rows.
+class GatherMiss : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// The valid and included rows of a sample.
+Counts sample_counts(const MetricSample& sample);
+
+// The order keys between which the whole data's value of rank `share` (0..1, of the rows
+// holding every flag of `need`) lies with near certainty when the rows are in random
+// order, from a sample of them (the first batch): the keys of the sample's bins from
+// share - d to share + d, d eight standard errors of that rank (binomial, counting the
+// share's own error). Everything when the sample holds no such row.
+KeyRange estimate_rank_keys(const MetricSample& sample, std::uint8_t need, double share);
+
 // The same metrics from the rows' bins (RuleSetRows::bins, counted during evaluation):
 // the counts come from the bins alone; an order statistic or a threshold opens the one
 // or two bins it falls in with a pass over the rows (on every core), and bins
@@ -66,7 +85,9 @@ std::pair<double, double> select_metric(const RuleSetRows& rows, std::uint8_t ne
 class BinnedMetric {
  public:
   // `rows` must hold built bins (else std::logic_error) and outlive this; `threads`
-  // cut each gathering pass (0: every core; the results do not depend on it).
+  // cut each gathering pass (0: every core; the results do not depend on it). Over rows
+  // evaluated without kept rows only the gathered bins (and empty ones) can be opened;
+  // any other throws GatherMiss.
   // Memory: the opened bins' values, a few hundred to a few thousand per bin for a
   // scale that spans the data; all of them in the worst case (every row in one bin).
   explicit BinnedMetric(const RuleSetRows& rows, int threads = 0);
@@ -100,7 +121,9 @@ class BinnedMetric {
   [[nodiscard]] Rank locate(std::uint8_t need, std::size_t k) const;
   void want_rank(const Rank& r, std::uint8_t need);
   void open(std::size_t bin);  // opens `bin` and every wanted bin in one pass
-  const Opened& opened(std::size_t bin) const { return opened_[static_cast<std::size_t>(slot_[bin])]; }
+  const Opened& opened(std::size_t bin) const {
+    return opened_[static_cast<std::size_t>(slot_[bin])];
+  }
 
   const RuleSetRows& rows_;
   const MetricBins& bins_;

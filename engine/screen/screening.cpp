@@ -13,7 +13,8 @@
 
 namespace mountscreen::screen {
 
-expr::RuleSet load_rules(const std::string& path, const Dataset& data, const expr::BindOptions& options) {
+expr::RuleSet load_rules(const std::string& path, const Dataset& data,
+                         const expr::BindOptions& options) {
   grammar::ParseResult parsed = grammar::parse_rule_file(path);
   if (!parsed.ok()) throw InputError(std::move(parsed.diagnostics), parsed.file.text);
   expr::BindResult bound = expr::bind(parsed.file, data.columns(), options);
@@ -32,16 +33,16 @@ std::string limit_source(const LimitSpec& limit, const expr::RuleSet* first) {
                        limit.reference->metric, limit.reference->path);
   }
   if (first != nullptr) {
-    return fmt::format("{:g}th percentile of {} over the setups {} includes", limit.percentile, first->metric,
-                       first->path);
+    return fmt::format("{:g}th percentile of {} over the setups {} includes", limit.percentile,
+                       first->metric, first->path);
   }
   return fmt::format("{:g}th percentile over the setups this rule set includes", limit.percentile);
 }
 
 }  // namespace
 
-double limit_threshold(const LimitSpec& limit, const RuleSetRows* reference_rows, const RuleSetRows& own_rows,
-                       std::string* source) {
+double limit_threshold(const LimitSpec& limit, const RuleSetRows* reference_rows,
+                       const RuleSetRows& own_rows, std::string* source) {
   if (source) *source = limit_source(limit, nullptr);
   if (limit.value) return *limit.value;
   if (limit.reference != nullptr && reference_rows != nullptr) {
@@ -50,15 +51,49 @@ double limit_threshold(const LimitSpec& limit, const RuleSetRows* reference_rows
   return included_percentile(own_rows, limit.percentile);
 }
 
-ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const Dataset& data, const LimitSpec& limit,
-                     bool per_row_detail) {
+namespace {
+
+// What a scan that keeps no rows must gather for run_screen's thresholds, chosen from
+// the first batch: for the limit, the rows near the limit-from rule set's percentile
+// (or at the given --limit), in every rule set (each is measured at that limit); for
+// each rule set's switch-over, the rows near the rank of its included count.
+std::vector<std::vector<KeyRange>> threshold_ranges(const std::vector<MetricSample>& first,
+                                                    std::size_t n_sets, const LimitSpec& limit) {
+  std::vector<std::vector<KeyRange>> ranges(first.size());
+  KeyRange at_limit;
+  if (limit.value) {
+    at_limit.lo = at_limit.hi = order_key(*limit.value + 0.0);
+  } else {
+    const std::size_t from = limit.reference != nullptr ? first.size() - 1 : 0;
+    at_limit = estimate_rank_keys(first[from], kValid | kIncluded, limit.percentile / 100.0);
+    ranges[from].push_back(at_limit);
+  }
+  for (std::size_t i = 0; i < n_sets; ++i) {
+    if (!limit.value || !std::isnan(*limit.value)) ranges[i].push_back(at_limit);
+    const Counts c = sample_counts(first[i]);
+    const double share =
+        c.valid > 0 ? static_cast<double>(c.included) / static_cast<double>(c.valid) : 0.5;
+    ranges[i].push_back(estimate_rank_keys(first[i], kValid, share));
+  }
+  return ranges;
+}
+
+// One evaluation of the rule sets and the report from it.
+ScreenRun screen_pass(const std::vector<const expr::RuleSet*>& sets, const Dataset& data,
+                      const LimitSpec& limit, const ScreenOptions& options) {
   std::vector<const expr::RuleSet*> all = sets;
   if (limit.reference != nullptr) all.push_back(limit.reference);
   EvaluateOptions eo;
-  eo.per_row_detail = per_row_detail;
+  eo.per_row_detail = options.per_row_detail;
   ScanStats scan;
   eo.stats = &scan;
   eo.metric_bins = true;
+  eo.keep_rows = options.keep_rows || options.per_row_detail;
+  if (!eo.keep_rows) {
+    eo.gather = [&](const std::vector<MetricSample>& first) {
+      return threshold_ranges(first, sets.size(), limit);
+    };
+  }
   std::vector<RuleSetRows> rows = evaluate(all, data, eo);
 
   // Every threshold from the bins counted during evaluation: the ranks to select are
@@ -86,7 +121,8 @@ ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const Datase
     r.params = sets[i]->params;
     r.counts = binned[i].counts();
     for (std::size_t q = 0; q < sets[i]->requirements.size(); ++q) {
-      r.requirements.push_back({sets[i]->requirements[q].label, rows[i].fails[q], rows[i].alone[q]});
+      r.requirements.push_back(
+          {sets[i]->requirements[q].label, rows[i].fails[q], rows[i].alone[q]});
     }
     r.switchover = binned[i].switchover();
     r.limit = binned[i].at(run.report.limit);
@@ -95,6 +131,25 @@ ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const Datase
   if (limit.reference != nullptr) rows.pop_back();
   run.rows = std::move(rows);
   return run;
+}
+
+}  // namespace
+
+ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const Dataset& data,
+                     const LimitSpec& limit, const ScreenOptions& options) {
+  if (!options.keep_rows && !options.per_row_detail) {
+    try {
+      return screen_pass(sets, data, limit, options);
+    } catch (const GatherMiss&) {
+      // The first batch was no fair sample of the metric: once more, keeping every row.
+    }
+    ScreenOptions keep = options;
+    keep.keep_rows = true;
+    ScreenRun run = screen_pass(sets, data, limit, keep);
+    run.report.passes = 2;
+    return run;
+  }
+  return screen_pass(sets, data, limit, options);
 }
 
 namespace {
@@ -115,8 +170,12 @@ nlohmann::ordered_json jnum(double v) {
 }
 
 nlohmann::ordered_json threshold_json(const AtThreshold& a) {
-  return {{"value", jnum(a.threshold)}, {"BT", a.bt},          {"AT_I", a.at_i},
-          {"BT_E", a.bt_e},             {"RPI", jnum(a.rpi)},  {"precision", jnum(a.precision)},
+  return {{"value", jnum(a.threshold)},
+          {"BT", a.bt},
+          {"AT_I", a.at_i},
+          {"BT_E", a.bt_e},
+          {"RPI", jnum(a.rpi)},
+          {"precision", jnum(a.precision)},
           {"recall", jnum(a.recall)}};
 }
 
@@ -124,15 +183,25 @@ nlohmann::ordered_json threshold_json(const AtThreshold& a) {
 
 namespace {
 
-std::string scan_text(const ScanStats& s) {
-  if (s.chunks_skipped == 0 && s.decided == 0) return {};
-  return fmt::format("Scan      {} batches; {} column chunks read, {} skipped; {} (batch, requirement) pairs "
-                     "decided by row-group statistics\n",
-                     s.batches, s.chunks_read, s.chunks_skipped, s.decided);
+std::string scan_text(const ScanStats& s, int passes) {
+  std::string out;
+  if (passes > 1) {
+    out += fmt::format(
+        "Scan      {} passes: the first row group was no fair sample of the metric (sorted rows?), "
+        "so the data were read again, keeping every row\n",
+        passes);
+  }
+  if (s.chunks_skipped == 0 && s.decided == 0) return out;
+  return out + fmt::format(
+                   "Scan      {} batches; {} column chunks read, {} skipped; {} (batch, "
+                   "requirement) pairs "
+                   "decided by row-group statistics\n",
+                   s.batches, s.chunks_read, s.chunks_skipped, s.decided);
 }
 
-nlohmann::ordered_json scan_json(const ScanStats& s) {
-  return {{"batches", s.batches},
+nlohmann::ordered_json scan_json(const ScanStats& s, int passes) {
+  return {{"passes", passes},
+          {"batches", s.batches},
           {"column_chunks_read", s.chunks_read},
           {"column_chunks_skipped", s.chunks_skipped},
           {"decided_by_statistics", s.decided}};
@@ -147,29 +216,35 @@ std::string render_text(const ScreenReport& r) {
     out += fmt::format("Dataset   {}   ({} rows)\n", r.dataset, r.rows);
     if (!s.params.empty()) {
       out += "Params   ";
-      for (const auto& p : s.params) out += fmt::format(" {} = {:g}{}", p.name, p.value, p.overridden ? " (--set)" : "");
+      for (const auto& p : s.params)
+        out += fmt::format(" {} = {:g}{}", p.name, p.value, p.overridden ? " (--set)" : "");
       out += "\n";
     }
     const Counts& c = s.counts;
-    out += fmt::format("\nRows      {} total: {} valid, {} invalid (NaN or NULL in a referenced value)\n", c.total,
-                       c.valid, c.invalid);
+    out += fmt::format(
+        "\nRows      {} total: {} valid, {} invalid (NaN or NULL in a referenced value)\n", c.total,
+        c.valid, c.invalid);
     out += fmt::format("Included  {}    Excluded  {}\n", c.included, c.excluded);
     out += "\nRequirement            fails   alone excludes\n";
-    for (const auto& q : s.requirements) out += fmt::format("  {:<20} {:>7} {:>16}\n", q.label, q.fails, q.alone);
-    out += fmt::format("\nLimit threshold  {} = {}   ({})\n", s.metric, num(r.limit), r.limit_source);
-    out += fmt::format("  BT {}   AT-I {}   BT-E {}   RPI {}\n", s.limit.bt, s.limit.at_i, s.limit.bt_e, num(s.limit.rpi));
-    out += fmt::format("  precision {}   recall {}   (included vs acceptable, {} <= {})\n", pct(s.limit.precision),
-                       pct(s.limit.recall), s.metric, num(r.limit));
+    for (const auto& q : s.requirements)
+      out += fmt::format("  {:<20} {:>7} {:>16}\n", q.label, q.fails, q.alone);
+    out +=
+        fmt::format("\nLimit threshold  {} = {}   ({})\n", s.metric, num(r.limit), r.limit_source);
+    out += fmt::format("  BT {}   AT-I {}   BT-E {}   RPI {}\n", s.limit.bt, s.limit.at_i,
+                       s.limit.bt_e, num(s.limit.rpi));
+    out += fmt::format("  precision {}   recall {}   (included vs acceptable, {} <= {})\n",
+                       pct(s.limit.precision), pct(s.limit.recall), s.metric, num(r.limit));
     if (s.switchover.defined) {
       const AtThreshold& a = s.switchover.at;
       out += fmt::format("Switch-over      {} = {}\n", s.metric, num(a.threshold));
-      out += fmt::format("  BT {}   AT-I {}   BT-E {}   RPI {}\n", a.bt, a.at_i, a.bt_e, num(a.rpi));
+      out +=
+          fmt::format("  BT {}   AT-I {}   BT-E {}   RPI {}\n", a.bt, a.at_i, a.bt_e, num(a.rpi));
     } else {
       out += fmt::format("Switch-over      undefined: {}\n", s.switchover.reason);
     }
     out += "\n";
   }
-  out += scan_text(r.scan);
+  out += scan_text(r.scan, r.passes);
   return out;
 }
 
@@ -187,7 +262,8 @@ static nlohmann::ordered_json rule_set_json(const ScreenReport& r, const RuleSet
   js["n_excluded"] = s.counts.excluded;
   js["requirements"] = nlohmann::ordered_json::array();
   for (const auto& q : s.requirements) {
-    js["requirements"].push_back({{"label", q.label}, {"n_fails", q.fails}, {"n_alone_excludes", q.alone}});
+    js["requirements"].push_back(
+        {{"label", q.label}, {"n_fails", q.fails}, {"n_alone_excludes", q.alone}});
   }
   nlohmann::ordered_json limit = threshold_json(s.limit);
   limit["source"] = r.limit_source;
@@ -197,7 +273,7 @@ static nlohmann::ordered_json rule_set_json(const ScreenReport& r, const RuleSet
   } else {
     js["switch_over"] = {{"value", nullptr}, {"reason", s.switchover.reason}};
   }
-  js["scan"] = scan_json(r.scan);
+  js["scan"] = scan_json(r.scan, r.passes);
   return js;
 }
 
@@ -210,14 +286,14 @@ std::string render_json(const ScreenReport& r) {
   j["limit"] = {{"value", jnum(r.limit)}, {"source", r.limit_source}};
   j["rule_sets"] = nlohmann::ordered_json::array();
   for (const auto& s : r.rule_sets) j["rule_sets"].push_back(rule_set_json(r, s));
-  j["scan"] = scan_json(r.scan);
+  j["scan"] = scan_json(r.scan, r.passes);
   return j.dump(2) + "\n";
 }
 
 std::string render_compare_text(const ScreenReport& r) {
   std::string out;
-  out += fmt::format("Dataset {} ({} rows); limit threshold {} ({})\n\n", r.dataset, r.rows, num(r.limit),
-                     r.limit_source);
+  out += fmt::format("Dataset {} ({} rows); limit threshold {} ({})\n\n", r.dataset, r.rows,
+                     num(r.limit), r.limit_source);
   constexpr int kLabel = 28, kCol = 22;
   auto row = [&](const std::string& label, auto&& cell) {
     out += fmt::format("{:<{}}", label, kLabel);
@@ -240,7 +316,7 @@ std::string render_compare_text(const ScreenReport& r) {
     return s.switchover.defined ? num(s.switchover.at.rpi) : std::string("undefined");
   });
   out += '\n';
-  out += scan_text(r.scan);
+  out += scan_text(r.scan, r.passes);
   return out;
 }
 
@@ -281,7 +357,8 @@ void write_explain(const std::string& path, const expr::RuleSet& rules, const Ru
       const bool valid = (rows.flags[row] & kValid) != 0;
       const bool inc = (rows.flags[row] & kIncluded) != 0;
       if (csv) {
-        text += fmt::format("{},{},{},{}", rows.ids[row], valid ? "true" : "false", inc ? "true" : "false",
+        text += fmt::format("{},{},{},{}", rows.ids[row], valid ? "true" : "false",
+                            inc ? "true" : "false",
                             ff >= 0 ? rules.requirements[static_cast<std::size_t>(ff)].label : "");
         for (const auto& q : rules.requirements) {
           const double m = expr::margin(q.condition, values);
@@ -292,10 +369,12 @@ void write_explain(const std::string& path, const expr::RuleSet& rules, const Ru
         t.columns[0].as<std::int64_t>().push_back(rows.ids[row]);
         t.columns[1].as<std::uint8_t>().push_back(valid);
         t.columns[2].as<std::uint8_t>().push_back(inc);
-        t.columns[3].strings().push_back(ff >= 0 ? rules.requirements[static_cast<std::size_t>(ff)].label : "");
+        t.columns[3].strings().push_back(
+            ff >= 0 ? rules.requirements[static_cast<std::size_t>(ff)].label : "");
         t.columns[3].validity.push_back(ff >= 0 ? 1 : 0);
         for (std::size_t q = 0; q < rules.requirements.size(); ++q) {
-          t.columns[4 + q].as<double>().push_back(expr::margin(rules.requirements[q].condition, values));
+          t.columns[4 + q].as<double>().push_back(
+              expr::margin(rules.requirements[q].condition, values));
         }
       }
     }

@@ -16,13 +16,14 @@ namespace mountscreen::screen {
 
 // Parses and binds a rule file against the dataset's columns. Throws InputError with
 // every diagnostic (syntax and binding) and the file's text for rendering.
-expr::RuleSet load_rules(const std::string& path, const Dataset& data, const expr::BindOptions& options = {});
+expr::RuleSet load_rules(const std::string& path, const Dataset& data,
+                         const expr::BindOptions& options = {});
 
 // How the limit threshold is chosen.
 struct LimitSpec {
-  std::optional<double> value;          // --limit VALUE
+  std::optional<double> value;               // --limit VALUE
   const expr::RuleSet* reference = nullptr;  // --limit-from REF.req (evaluated with the others)
-  double percentile = 95.0;             // --percentile P
+  double percentile = 95.0;                  // --percentile P
 };
 
 struct RequirementReport {
@@ -47,18 +48,30 @@ struct ScreenReport {
   double limit = 0.0;
   std::string limit_source;  // how the limit was obtained, in words
   std::vector<RuleSetReport> rule_sets;
-  ScanStats scan;            // what the pass over the data read
+  ScanStats scan;  // what the pass over the data read
+  // Passes over the data: 1, or 2 when a scan that kept no rows gathered the wrong bins
+  // (the first row group was no fair sample: rows sorted by the metric, say).
+  int passes = 1;
 };
 
 struct ScreenRun {
   ScreenReport report;
-  std::vector<RuleSetRows> rows;  // per rule set (the reference, if any, is not included)
+  // Per rule set (the reference, if any, is not included); every row's metric and flags
+  // only when ScreenOptions::keep_rows.
+  std::vector<RuleSetRows> rows;
+};
+
+struct ScreenOptions {
+  bool per_row_detail = false;  // RuleSetRows::first_failing and ids (for --explain)
+  // Every row's metric and flags in ScreenRun::rows (for --report, --explain). Without
+  // them the report is the same; the scan keeps only the rows near the thresholds.
+  bool keep_rows = true;
 };
 
 // Evaluates `sets` (and the limit's reference) over `data`. The default limit is the
 // percentile of the metric over the setups the first rule set includes.
 ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const Dataset& data,
-                     const LimitSpec& limit, bool per_row_detail = false);
+                     const LimitSpec& limit, const ScreenOptions& options = {});
 
 // The limit threshold from the evaluated rows (exposed for tune).
 double limit_threshold(const LimitSpec& limit, const RuleSetRows* reference_rows,

@@ -26,6 +26,8 @@ mountscreen_add_test(allocation_test SOURCES analysis/allocation_test.cpp LIBS m
 mountscreen_add_test(analyze_command_test SOURCES cli/analyze_command_test.cpp
   LIBS mountscreen_analysis mountscreen_test_support nlohmann_json::nlohmann_json LABELS cli RUNS_SCREEN)
 
+mountscreen_add_test(main_test SOURCES cli/main_test.cpp LIBS mountscreen_test_support LABELS cli RUNS_SCREEN)
+
 mountscreen_add_test(schema_command_test SOURCES cli/schema_command_test.cpp
   LIBS mountscreen_analysis nlohmann_json::nlohmann_json LABELS cli RUNS_SCREEN)
 
@@ -45,6 +47,7 @@ mountscreen_add_test(program_test SOURCES expr/program_test.cpp LIBS mountscreen
 mountscreen_add_test(ranges_test SOURCES expr/ranges_test.cpp LIBS mountscreen_expr mountscreen_test_support)
 mountscreen_add_test(evaluation_test SOURCES screen/evaluation_test.cpp LIBS mountscreen_screen mountscreen_test_support)
 mountscreen_add_test(metrics_test SOURCES screen/metrics_test.cpp LIBS mountscreen_screen)
+mountscreen_add_test(screening_test SOURCES screen/screening_test.cpp LIBS mountscreen_screen mountscreen_test_support)
 mountscreen_add_test(metric_bins_test SOURCES screen/metric_bins_test.cpp LIBS mountscreen_screen)
 mountscreen_add_test(worker_pool_test SOURCES screen/worker_pool_test.cpp LIBS mountscreen_screen)
 mountscreen_add_test(screen_command_test SOURCES cli/screen_command_test.cpp

@@ -232,6 +232,92 @@ TEST(Evaluation, ResultsDoNotDependOnThreadsWhateverTheBinScale) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
+  // Oracle: a scan that keeps every row. Without kept rows the counts and bins must be
+  // the same, the chooser must see exactly the first batch's kept metric and flags, and
+  // the gathered rows must be the kept valid rows of the bins its ranges reach, for any
+  // thread count. VDV's scale comes from the first batch (NaNs, no statistics), z's
+  // from the file.
+  const auto dir = fixtures::temp_dir("eval-gather");
+  const Dataset data = Dataset::open(write_sorted_groups(dir.string()));
+  const expr::RuleSet by_vdv = load_rules(
+      write_text(dir.string(), "v.req", "require a: x <= 35\nrequire b: y < 0.7\n"), data);
+  const expr::RuleSet by_z = load_rules(
+      write_text(dir.string(), "z.req", "metric z\nrequire lo: x >= 20 or y > 0.9\n"), data);
+  EvaluateOptions kept;
+  kept.metric_bins = true;
+  kept.threads = 1;
+  const auto want = evaluate({&by_vdv, &by_z}, data, kept);
+  for (const int threads : {1, 2, 3, 9}) {
+    int calls = 0;
+    std::vector<std::vector<KeyRange>> chosen;
+    EvaluateOptions gather = kept;
+    gather.threads = threads;
+    gather.keep_rows = false;
+    gather.gather = [&](const std::vector<MetricSample>& first) {
+      ++calls;
+      EXPECT_EQ(first.size(), 2U);
+      chosen.assign(first.size(), {});
+      for (std::size_t r = 0; r < first.size(); ++r) {
+        EXPECT_EQ(first[r].rows, 1000U);
+        EXPECT_EQ(first[r].scale, want[r].bins.scale);
+        for (std::size_t i = 0; i < first[r].rows; ++i) {
+          EXPECT_EQ(first[r].flags[i], want[r].flags[i]) << i;
+          if ((want[r].flags[i] & kValid) != 0) {
+            EXPECT_EQ(first[r].metric[i], want[r].metric[i]) << i;
+          }
+        }
+        // Two ranges: around the sample's middle value, and one exact key.
+        std::vector<double> v(first[r].metric, first[r].metric + first[r].rows);
+        std::sort(v.begin(), v.end());
+        chosen[r] = {{order_key(v[300]), order_key(v[600])},
+                     {order_key(v[900]), order_key(v[900])}};
+      }
+      return chosen;
+    };
+    const auto got = evaluate({&by_vdv, &by_z}, data, gather);
+    EXPECT_EQ(calls, 1) << threads << " threads";
+    for (std::size_t r = 0; r < 2; ++r) {
+      const std::string where = std::to_string(r) + ", " + std::to_string(threads) + " threads";
+      EXPECT_EQ(got[r].n_rows, want[r].n_rows) << where;
+      EXPECT_TRUE(got[r].metric.empty() && got[r].flags.empty()) << where;
+      EXPECT_EQ(got[r].fails, want[r].fails) << where;
+      EXPECT_EQ(got[r].alone, want[r].alone) << where;
+      EXPECT_TRUE(same_bins(got[r].bins, want[r].bins)) << where;
+      const std::vector<std::uint8_t> taken = bins_reached(want[r].bins.scale, chosen[r]);
+      EXPECT_EQ(got[r].gathered.taken, taken) << where;
+      std::vector<std::pair<double, std::uint32_t>> expect, have;
+      for (std::size_t i = 0; i < want[r].n_rows; ++i) {
+        if ((want[r].flags[i] & kValid) == 0) continue;
+        const std::size_t b = want[r].bins.scale.bin(want[r].metric[i]);
+        if (taken[b] == 0) continue;
+        expect.emplace_back(want[r].metric[i], static_cast<std::uint32_t>(
+                                                   2 * b + ((want[r].flags[i] & kIncluded) >> 1)));
+      }
+      for (std::size_t i = 0; i < got[r].gathered.values.size(); ++i)
+        have.emplace_back(got[r].gathered.values[i], got[r].gathered.slots[i]);
+      std::sort(expect.begin(), expect.end());
+      std::sort(have.begin(), have.end());
+      EXPECT_EQ(have, expect) << where;
+      EXPECT_GT(expect.size(), 1000U) << where;  // rows of later batches too
+    }
+  }
+  // A failing chooser stops the scan with its error; options that cannot work are refused.
+  for (const int threads : {1, 2}) {
+    EvaluateOptions bad = kept;
+    bad.threads = threads;
+    bad.keep_rows = false;
+    bad.gather = [](const std::vector<MetricSample>&) -> std::vector<std::vector<KeyRange>> {
+      throw std::runtime_error("chooser failed");
+    };
+    EXPECT_THROW(evaluate({&by_vdv}, data, bad), std::runtime_error);
+  }
+  EvaluateOptions no_chooser = kept;
+  no_chooser.keep_rows = false;
+  EXPECT_THROW(evaluate({&by_vdv}, data, no_chooser), std::logic_error);
+  std::filesystem::remove_all(dir);
+}
+
 // [first, last) bytes of column `column`'s chunk in row group `group` of a file image.
 std::pair<std::int64_t, std::int64_t> chunk_bytes(const std::string& bytes, std::size_t group,
                                                   std::size_t column) {

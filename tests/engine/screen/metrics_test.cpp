@@ -12,6 +12,7 @@ namespace {
 
 RuleSetRows random_rows(std::mt19937& rng, std::size_t n, double p_include) {
   RuleSetRows r;
+  r.n_rows = n;
   std::uniform_real_distribution<double> u(0.0, 1.0);
   for (std::size_t i = 0; i < n; ++i) {
     // Rounded values: many ties, the hard case for thresholds.
@@ -114,15 +115,26 @@ TEST(BinnedMetric, EqualsTheSortedOrderStatisticsAndDirectCountsForAnyScale) {
   for (int trial = 0; trial < 80; ++trial) {
     RuleSetRows r;
     const std::size_t n = 1 + static_cast<std::size_t>(u(rng) * (trial % 5 == 1 ? 50000 : 4000));
+    r.n_rows = n;
     const double p_include = trial % 7 == 0 ? 0.0 : trial % 7 == 1 ? 1.0 : u(rng);
     for (std::size_t i = 0; i < n; ++i) {
       double v = 0.0;
       switch (trial % 5) {
-        case 0: v = std::round(u(rng) * 20.0); break;
-        case 1: v = u(rng) < 0.98 ? 1.0 + std::round(u(rng) * 1e4) * 1e-12 : u(rng) * 1e6; break;
-        case 2: v = u(rng) < 0.01 ? -inf : u(rng) < 0.01 ? inf : u(rng) - 0.5; break;
-        case 3: v = u(rng) < 0.5 ? -0.0 : 0.0; break;
-        default: v = 0.4 + 11.5 * u(rng); break;
+        case 0:
+          v = std::round(u(rng) * 20.0);
+          break;
+        case 1:
+          v = u(rng) < 0.98 ? 1.0 + std::round(u(rng) * 1e4) * 1e-12 : u(rng) * 1e6;
+          break;
+        case 2:
+          v = u(rng) < 0.01 ? -inf : u(rng) < 0.01 ? inf : u(rng) - 0.5;
+          break;
+        case 3:
+          v = u(rng) < 0.5 ? -0.0 : 0.0;
+          break;
+        default:
+          v = 0.4 + 11.5 * u(rng);
+          break;
       }
       std::uint8_t f = u(rng) < 0.93 ? kValid : 0;
       if (f != 0 && u(rng) < p_include) f |= kIncluded;
@@ -135,46 +147,142 @@ TEST(BinnedMetric, EqualsTheSortedOrderStatisticsAndDirectCountsForAnyScale) {
     }
     if (lo > hi) lo = hi = 0.0;
     const double mid = lo + (hi - lo) / 2;
-    const BinScale scales[] = {BinScale::covering(lo, hi), BinScale::covering(lo, std::isfinite(mid) ? mid : lo),
+    const BinScale scales[] = {BinScale::covering(lo, hi),
+                               BinScale::covering(lo, std::isfinite(mid) ? mid : lo),
                                BinScale::covering(hi, hi), BinScale{}};
     for (const BinScale& scale : scales) {
       count_bins(r, scale);
-      const std::string where = "trial " + std::to_string(trial) + " shift " + std::to_string(scale.shift);
-      BinnedMetric b(r, 1 + trial % 2);
-      const Counts want = count(r);
-      EXPECT_EQ(b.counts().total, want.total) << where;
-      EXPECT_EQ(b.counts().valid, want.valid) << where;
-      EXPECT_EQ(b.counts().included, want.included) << where;
-      EXPECT_EQ(b.counts().invalid, want.invalid) << where;
-      for (const std::uint8_t need : {kValid, static_cast<std::uint8_t>(kValid | kIncluded)}) {
-        const std::vector<double> sorted = sorted_selected(r, need);
-        for (std::size_t k = 0; k < sorted.size(); k += 1 + sorted.size() / 23) {
-          if (k % 2 == 0) b.want_select(need, k);  // announced or not: the same answer
-          const auto [v, next] = b.select(need, k);
-          ASSERT_EQ(v, sorted[k]) << where << " k " << k;
-          ASSERT_EQ(next, k + 1 < sorted.size() ? sorted[k + 1] : sorted[k]) << where << " k " << k;
+      // The same rows as a scan that keeps none leaves them: the bins, and every bin's
+      // rows gathered.
+      RuleSetRows g;
+      g.n_rows = r.n_rows;
+      g.bins = r.bins;
+      g.gathered.taken.assign(kMetricBins + 1, 1);
+      g.gathered.taken[kMetricBins] = 0;
+      gather_rows(scale, r.metric.data(), r.flags.data(), n, slot_spans(g.gathered.taken),
+                  g.gathered);
+      for (const RuleSetRows* source : {&r, &g}) {
+        const std::string where = "trial " + std::to_string(trial) + " shift " +
+                                  std::to_string(scale.shift) +
+                                  (source == &g ? " gathered" : " kept");
+        BinnedMetric b(*source, 1 + trial % 2);
+        const Counts want = count(r);
+        EXPECT_EQ(b.counts().total, want.total) << where;
+        EXPECT_EQ(b.counts().valid, want.valid) << where;
+        EXPECT_EQ(b.counts().included, want.included) << where;
+        EXPECT_EQ(b.counts().invalid, want.invalid) << where;
+        for (const std::uint8_t need : {kValid, static_cast<std::uint8_t>(kValid | kIncluded)}) {
+          const std::vector<double> sorted = sorted_selected(r, need);
+          for (std::size_t k = 0; k < sorted.size(); k += 1 + sorted.size() / 23) {
+            if (k % 2 == 0) b.want_select(need, k);  // announced or not: the same answer
+            const auto [v, next] = b.select(need, k);
+            ASSERT_EQ(v, sorted[k]) << where << " k " << k;
+            ASSERT_EQ(next, k + 1 < sorted.size() ? sorted[k + 1] : sorted[k])
+                << where << " k " << k;
+          }
+          if (!sorted.empty() && need == (kValid | kIncluded)) {
+            ASSERT_EQ(b.included_percentile(95.0), percentile(sorted, 95.0)) << where;
+          }
         }
-        if (!sorted.empty() && need == (kValid | kIncluded)) {
-          ASSERT_EQ(b.included_percentile(95.0), percentile(sorted, 95.0)) << where;
+        const double thresholds[] = {
+            lo, hi, mid, -inf, inf, std::nan(""), -0.0, 0.0, r.metric[n / 2], 1e300};
+        for (const double t : thresholds) {
+          const AtThreshold got = b.at(t), direct = at_threshold(r, t);
+          ASSERT_EQ(got.bt, direct.bt) << where << " t " << t;
+          ASSERT_EQ(got.at_i, direct.at_i) << where << " t " << t;
+          ASSERT_EQ(got.bt_e, direct.bt_e) << where << " t " << t;
+        }
+        const Switchover so = b.switchover(), direct = switchover(r);
+        ASSERT_EQ(so.defined, direct.defined) << where;
+        ASSERT_EQ(so.reason, direct.reason) << where;
+        if (so.defined) {
+          ASSERT_EQ(so.at.threshold, direct.at.threshold) << where;
+          ASSERT_EQ(so.at.bt, direct.at.bt) << where;
+          ASSERT_EQ(so.at.at_i, direct.at.at_i) << where;
         }
       }
-      const double thresholds[] = {lo, hi, mid, -inf, inf, std::nan(""), -0.0, 0.0, r.metric[n / 2], 1e300};
-      for (const double t : thresholds) {
-        const AtThreshold got = b.at(t), direct = at_threshold(r, t);
-        ASSERT_EQ(got.bt, direct.bt) << where << " t " << t;
-        ASSERT_EQ(got.at_i, direct.at_i) << where << " t " << t;
-        ASSERT_EQ(got.bt_e, direct.bt_e) << where << " t " << t;
+      // Nothing gathered: an answer that needs a bin with rows is a GatherMiss, one that
+      // needs none is not.
+      RuleSetRows none = g;
+      none.gathered = {};
+      none.gathered.taken.assign(kMetricBins + 1, 0);
+      BinnedMetric b(none);
+      if (count(r).valid > 0) {
+        EXPECT_THROW(b.select(kValid, 0), GatherMiss);
       }
-      const Switchover so = b.switchover(), direct = switchover(r);
-      ASSERT_EQ(so.defined, direct.defined) << where;
-      ASSERT_EQ(so.reason, direct.reason) << where;
-      if (so.defined) {
-        ASSERT_EQ(so.at.threshold, direct.at.threshold) << where;
-        ASSERT_EQ(so.at.bt, direct.at.bt) << where;
-        ASSERT_EQ(so.at.at_i, direct.at.at_i) << where;
-      }
+      EXPECT_NO_THROW(b.at(std::nan("")));
     }
   }
+}
+
+TEST(EstimateRankKeys, HoldsTheWholeDataRankFromAFairSampleAndLittleElse) {
+  // Rows in random order; the sample is the first n0 of them (a first row group). For
+  // each trial, share and selection the whole data's order statistic of that rank must
+  // lie in the keys estimated from the sample, and when the sample holds a few thousand
+  // rows of the selection the keys must hold few of all the rows (else gathering them
+  // would be no saving; fewer rows give wider keys). Shares as screening uses them: the
+  // percentile of the included, and the switch-over's rank (the sample's included share
+  // among the valid).
+  std::mt19937 rng(41);
+  std::lognormal_distribution<double> vdv(0.8, 0.5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  constexpr std::size_t kRows = 100000, kSample = 10000;
+  int checked = 0, narrow = 0;
+  for (int trial = 0; trial < 25; ++trial) {
+    const double p_include = 0.05 + 0.9 * u(rng);
+    std::vector<double> m(kRows);
+    std::vector<std::uint8_t> f(kRows);
+    double lo = 1e300, hi = -1e300;
+    for (std::size_t i = 0; i < kRows; ++i) {
+      m[i] = vdv(rng);
+      f[i] = static_cast<std::uint8_t>(kValid | (u(rng) < p_include ? kIncluded : 0));
+      if (u(rng) < 0.02) f[i] = 0;  // invalid
+      lo = std::min(lo, m[i]);
+      hi = std::max(hi, m[i]);
+    }
+    const MetricSample sample{m.data(), f.data(), kSample, BinScale::covering(lo, hi)};
+    const Counts c = sample_counts(sample);
+    const double switch_share = static_cast<double>(c.included) / static_cast<double>(c.valid);
+    for (const auto& [need, share] : std::vector<std::pair<std::uint8_t, double>>{
+             {kValid | kIncluded, 0.95}, {kValid | kIncluded, 0.5}, {kValid, switch_share}}) {
+      std::vector<double> all;
+      for (std::size_t i = 0; i < kRows; ++i) {
+        if ((f[i] & need) == need) all.push_back(m[i]);
+      }
+      std::sort(all.begin(), all.end());
+      // The rank screening selects: (N - 1) p for a percentile, N_included - 1 for the
+      // switch-over.
+      std::size_t k =
+          static_cast<std::size_t>(std::floor((static_cast<double>(all.size()) - 1) * share));
+      if (need == kValid) {
+        std::size_t included = 0;
+        for (std::size_t i = 0; i < kRows; ++i) included += (f[i] & kIncluded) != 0;
+        k = included - 1;
+      }
+      const KeyRange r = estimate_rank_keys(sample, need, share);
+      const std::uint64_t key = order_key(all[k]);
+      EXPECT_LE(r.lo, key) << "trial " << trial << " share " << share;
+      EXPECT_GE(r.hi, key) << "trial " << trial << " share " << share;
+      const auto inside = std::count_if(all.begin(), all.end(), [&](double v) {
+        return order_key(v) >= r.lo && order_key(v) <= r.hi;
+      });
+      std::size_t in_sample = 0;
+      for (std::size_t i = 0; i < kSample; ++i) in_sample += (f[i] & need) == need;
+      if (in_sample >= 4000) {
+        EXPECT_LT(static_cast<double>(inside), 0.25 * static_cast<double>(all.size()))
+            << "trial " << trial << " share " << share;
+        ++narrow;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 75);
+  EXPECT_GT(narrow, 30);
+  // No row of the selection in the sample: everything.
+  const double one = 1.0;
+  const std::uint8_t excluded = kValid;
+  EXPECT_EQ(estimate_rank_keys({&one, &excluded, 1, BinScale{}}, kValid | kIncluded, 0.95),
+            KeyRange{});
 }
 
 TEST(BinnedMetric, RefusesRowsWithoutBins) {
@@ -203,10 +311,18 @@ TEST(SelectMetric, EqualsTheSortedOrderStatistics) {
     for (std::size_t i = 0; i < n; ++i) {
       double v = 0.0;
       switch (trial % 4) {
-        case 0: v = std::round(u(rng) * 20.0); break;                              // ties
-        case 1: v = u(rng) < 0.98 ? 1.0 + std::round(u(rng) * 1e4) * 1e-12 : u(rng) * 1e6; break;  // a cluster
-        case 2: v = u(rng) < 0.01 ? -std::numeric_limits<double>::infinity() : u(rng); break;
-        default: v = 7.0; break;                                                   // one value
+        case 0:
+          v = std::round(u(rng) * 20.0);
+          break;  // ties
+        case 1:
+          v = u(rng) < 0.98 ? 1.0 + std::round(u(rng) * 1e4) * 1e-12 : u(rng) * 1e6;
+          break;  // a cluster
+        case 2:
+          v = u(rng) < 0.01 ? -std::numeric_limits<double>::infinity() : u(rng);
+          break;
+        default:
+          v = 7.0;
+          break;  // one value
       }
       std::uint8_t f = u(rng) < 0.9 ? kValid : 0;
       if (f != 0 && u(rng) < 0.5) f |= kIncluded;
@@ -218,7 +334,8 @@ TEST(SelectMetric, EqualsTheSortedOrderStatistics) {
       for (std::size_t k = 0; k < sorted.size(); k += 1 + sorted.size() / 37) {
         const auto [v, next] = select_metric(r, need, k);
         ASSERT_EQ(v, sorted[k]) << "trial " << trial << " k " << k;
-        ASSERT_EQ(next, k + 1 < sorted.size() ? sorted[k + 1] : sorted[k]) << "trial " << trial << " k " << k;
+        ASSERT_EQ(next, k + 1 < sorted.size() ? sorted[k + 1] : sorted[k])
+            << "trial " << trial << " k " << k;
       }
       if (!sorted.empty() && need == (kValid | kIncluded)) {
         ASSERT_EQ(included_percentile(r, 95.0), percentile(sorted, 95.0)) << "trial " << trial;
