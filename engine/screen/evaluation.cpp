@@ -195,15 +195,13 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
       w.gathered.resize(rule_sets.size());
     }
   }
-  // Without kept rows, the first batch's metric and flags are kept until the gather
-  // chooser has seen them (the later batches wait for its choice: `gather_pending`).
+  // Without kept rows, the first batch's flags (and its slot, which holds its metric) are
+  // kept until the gather chooser has chosen (the later batches wait for its choice:
+  // `gather_pending`).
   const std::size_t first_rows = n_batches > 0 ? batch_offset[1] : 0;
-  std::vector<RowVector<double>> first_metric(options.keep_rows ? 0 : rule_sets.size());
-  std::vector<RowVector<std::uint8_t>> first_flags(first_metric.size());
-  for (std::size_t r = 0; r < first_metric.size(); ++r) {
-    first_metric[r].resize(first_rows);
-    first_flags[r].resize(first_rows);
-  }
+  std::vector<RowVector<std::uint8_t>> first_flags(options.keep_rows ? 0 : rule_sets.size());
+  for (RowVector<std::uint8_t>& f : first_flags) f.resize(first_rows);
+  std::size_t first_slot = 0;
   std::vector<std::vector<std::uint8_t>> taken(rule_sets.size());  // per rule set, per bin
   std::vector<std::vector<SlotSpan>> spans(rule_sets.size());      // the same, as runs
 
@@ -309,9 +307,13 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
   }
   // With the lock held: a batch's evaluation is over.
   const auto finished = [&](std::size_t si) {
-    free_slots.push_back(si);
     ++slots_done;
-    if (gather_pending && slot_pool[si].batch == 0) choose_now = true;
+    if (gather_pending && slot_pool[si].batch == 0) {
+      choose_now = true;  // the slot is given back once the choice is made
+      first_slot = si;
+      return;
+    }
+    free_slots.push_back(si);
   };
   // With the lock held: makes a decoded batch's pieces ready (all of them at once, in
   // row order).
@@ -351,24 +353,25 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
     release_held();
   };
   // Without the lock, by the one thread that set choose_now: the chooser sees the first
-  // batch, then that batch's rows in the chosen bins are gathered (the later batches
-  // gather theirs while they are evaluated).
+  // batch's bins, then that batch's rows in the chosen bins are gathered (the later
+  // batches gather theirs while they are evaluated). The workers' counts are the first
+  // batch's alone then: no later batch has been evaluated, and none is until this ends.
   const auto choose = [&](Worker& w) {
-    std::vector<MetricSample> samples;
+    std::vector<MetricBins> first(rule_sets.size());
     for (std::size_t r = 0; r < rule_sets.size(); ++r) {
-      samples.push_back(
-          {first_metric[r].data(), first_flags[r].data(), first_rows, w.bins[r].scale()});
+      for (const Worker& other : workers) other.bins[r].add_into(first[r]);
     }
-    const std::vector<std::vector<KeyRange>> ranges = options.gather(samples);
+    const std::vector<std::vector<KeyRange>> ranges = options.gather(first);
     if (ranges.size() != rule_sets.size()) {
       throw std::logic_error("evaluate: the gather chooser must give every rule set its ranges");
     }
+    const BatchView& view = slot_pool[first_slot].view;
     for (std::size_t r = 0; r < rule_sets.size(); ++r) {
       taken[r] = bins_reached(w.bins[r].scale(), ranges[r]);
       spans[r] = slot_spans(taken[r]);
-      gather_rows(w.bins[r].scale(), first_metric[r].data(), first_flags[r].data(), first_rows,
+      // The metric as decoded: only the rows the flags call valid are read.
+      gather_rows(w.bins[r].scale(), view.values[metric_col[r]], first_flags[r].data(), first_rows,
                   spans[r], w.gathered[r]);
-      first_metric[r] = {};
       first_flags[r] = {};
     }
   };
@@ -381,6 +384,7 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
     choose(w);
     lock.lock();
     gather_pending = false;
+    free_slots.push_back(first_slot);
     release_held();
     wake.notify_all();
   };
@@ -425,14 +429,14 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
                                                                   : nullptr);
               }
               prog.run(in, w.result, decided[b][r]);
-              // The row outputs: kept, or the first batch's (for the chooser), or scratch.
+              // The row outputs: kept, or scratch (the first batch's flags kept for the
+              // chooser).
               double* m = w.metric.data();
               std::uint8_t* f = w.flags.data();
               if (options.keep_rows) {
                 m = out[r].metric.data() + base + start;
                 f = out[r].flags.data() + base + start;
               } else if (b == 0) {
-                m = first_metric[r].data() + start;
                 f = first_flags[r].data() + start;
               }
               record(w.result, rows, view.values[metric_col[r]] + start, m, f, base + start, view,

@@ -64,20 +64,12 @@ struct RuleSetRows {
   GatheredBins gathered;          // when the rows are not kept (EvaluateOptions::keep_rows)
 };
 
-// One batch's metric values and flags for one rule set, in its bins' scale: what a
-// GatherChooser sees of the first batch.
-struct MetricSample {
-  const double* metric = nullptr;       // per row (any value where the row is invalid)
-  const std::uint8_t* flags = nullptr;  // per row: kValid | kIncluded
-  std::size_t rows = 0;
-  BinScale scale;
-};
-
-// Given the first batch of every rule set, the metric key ranges whose valid rows the
-// scan must keep, per rule set. Called once, by one thread, before any later batch is
-// evaluated.
+// Given the first batch's metric bins of every rule set (its valid rows counted per bin
+// of the scan's scale, included and excluded apart), the metric key ranges whose valid
+// rows the scan must keep, per rule set. Called once, by one thread, before any later
+// batch is evaluated.
 using GatherChooser =
-    std::function<std::vector<std::vector<KeyRange>>(const std::vector<MetricSample>&)>;
+    std::function<std::vector<std::vector<KeyRange>>(const std::vector<MetricBins>&)>;
 
 // What a scan read and what the row-group statistics spared it.
 struct ScanStats {

@@ -128,7 +128,7 @@ void gather_rows(const BinScale& scale, const double* metric, const std::uint8_t
   }
 }
 
-void MetricBinCounter::flush_into(MetricBins& out) {
+void MetricBinCounter::add_into(MetricBins& out) const {
   if (!out.built()) {
     out.scale = scale_;
     out.included.assign(kMetricBins, 0);
@@ -138,6 +138,10 @@ void MetricBinCounter::flush_into(MetricBins& out) {
     out.excluded[b] += counts_[2 * b];
     out.included[b] += counts_[2 * b + 1];
   }
+}
+
+void MetricBinCounter::flush_into(MetricBins& out) {
+  add_into(out);
   std::fill(counts_.begin(), counts_.end(), 0);
 }
 

@@ -111,6 +111,8 @@ class MetricBinCounter {
   [[nodiscard]] const BinScale& scale() const { return scale_; }
   // Adds the counts into `out` (sized on first use) and clears them.
   void flush_into(MetricBins& out);
+  // Adds the counts into `out` (sized on first use), keeping them.
+  void add_into(MetricBins& out) const;
 
  private:
   BinScale scale_;

@@ -225,23 +225,18 @@ double included_percentile(const RuleSetRows& rows, double p) {
 
 // ---- BinnedMetric ----
 
-Counts sample_counts(const MetricSample& sample) {
+Counts binned_counts(const MetricBins& bins) {
   Counts c;
-  c.total = static_cast<std::int64_t>(sample.rows);
-  for (std::size_t i = 0; i < sample.rows; ++i) {
-    c.valid += sample.flags[i] & kValid;
-    c.included += (sample.flags[i] & kIncluded) >> 1;
+  for (std::size_t b = 0; b < bins.included.size(); ++b) {
+    c.included += bins.included[b];
+    c.excluded += bins.excluded[b];
   }
-  c.invalid = c.total - c.valid;
-  c.excluded = c.valid - c.included;
+  c.valid = c.total = c.included + c.excluded;
   return c;
 }
 
-KeyRange estimate_rank_keys(const MetricSample& sample, std::uint8_t need, double share) {
-  MetricBinCounter counter(sample.scale);
-  counter.add(sample.metric, sample.flags, sample.rows);
-  MetricBins bins;
-  counter.flush_into(bins);
+KeyRange estimate_rank_keys(const MetricBins& bins, std::uint8_t need, double share) {
+  if (!bins.built()) return {};
   const auto in_bin = [&](std::size_t b) {
     return (need & kIncluded) != 0 ? bins.included[b] : bins.included[b] + bins.excluded[b];
   };
@@ -260,8 +255,8 @@ KeyRange estimate_rank_keys(const MetricSample& sample, std::uint8_t need, doubl
     return b;
   };
   KeyRange r;
-  if (share - d > 0.0) r.lo = sample.scale.keys_of(bin_of_rank(share - d)).lo;
-  if (share + d < 1.0) r.hi = sample.scale.keys_of(bin_of_rank(share + d)).hi;
+  if (share - d > 0.0) r.lo = bins.scale.keys_of(bin_of_rank(share - d)).lo;
+  if (share + d < 1.0) r.hi = bins.scale.keys_of(bin_of_rank(share + d)).hi;
   return r;
 }
 

@@ -67,15 +67,15 @@ class GatherMiss : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// The valid and included rows of a sample.
-Counts sample_counts(const MetricSample& sample);
+// The rows counted in bins: valid (= total), included and excluded.
+Counts binned_counts(const MetricBins& bins);
 
 // The order keys between which the whole data's value of rank `share` (0..1, of the rows
 // holding every flag of `need`) lies with near certainty when the rows are in random
-// order, from a sample of them (the first batch): the keys of the sample's bins from
-// share - d to share + d, d eight standard errors of that rank (binomial, counting the
-// share's own error). Everything when the sample holds no such row.
-KeyRange estimate_rank_keys(const MetricSample& sample, std::uint8_t need, double share);
+// order, from the bins of a sample of them (the first batch): the keys of the sample's
+// bins from share - d to share + d, d eight standard errors of that rank (binomial,
+// counting the share's own error). Everything when the sample holds no such row.
+KeyRange estimate_rank_keys(const MetricBins& sample, std::uint8_t need, double share);
 
 // The same metrics from the rows' bins (RuleSetRows::bins, counted during evaluation):
 // the counts come from the bins alone; an order statistic or a threshold opens the one

@@ -57,7 +57,7 @@ namespace {
 // the first batch: for the limit, the rows near the limit-from rule set's percentile
 // (or at the given --limit), in every rule set (each is measured at that limit); for
 // each rule set's switch-over, the rows near the rank of its included count.
-std::vector<std::vector<KeyRange>> threshold_ranges(const std::vector<MetricSample>& first,
+std::vector<std::vector<KeyRange>> threshold_ranges(const std::vector<MetricBins>& first,
                                                     std::size_t n_sets, const LimitSpec& limit) {
   std::vector<std::vector<KeyRange>> ranges(first.size());
   KeyRange at_limit;
@@ -70,7 +70,7 @@ std::vector<std::vector<KeyRange>> threshold_ranges(const std::vector<MetricSamp
   }
   for (std::size_t i = 0; i < n_sets; ++i) {
     if (!limit.value || !std::isnan(*limit.value)) ranges[i].push_back(at_limit);
-    const Counts c = sample_counts(first[i]);
+    const Counts c = binned_counts(first[i]);
     const double share =
         c.valid > 0 ? static_cast<double>(c.included) / static_cast<double>(c.valid) : 0.5;
     ranges[i].push_back(estimate_rank_keys(first[i], kValid, share));
@@ -90,7 +90,7 @@ ScreenRun screen_pass(const std::vector<const expr::RuleSet*>& sets, const Datas
   eo.metric_bins = true;
   eo.keep_rows = options.keep_rows || options.per_row_detail;
   if (!eo.keep_rows) {
-    eo.gather = [&](const std::vector<MetricSample>& first) {
+    eo.gather = [&](const std::vector<MetricBins>& first) {
       return threshold_ranges(first, sets.size(), limit);
     };
   }

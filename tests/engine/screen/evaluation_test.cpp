@@ -234,7 +234,7 @@ TEST(Evaluation, ResultsDoNotDependOnThreadsWhateverTheBinScale) {
 
 TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
   // Oracle: a scan that keeps every row. Without kept rows the counts and bins must be
-  // the same, the chooser must see exactly the first batch's kept metric and flags, and
+  // the same, the chooser must see exactly the first batch's bin counts, and
   // the gathered rows must be the kept valid rows of the bins its ranges reach, for any
   // thread count. VDV's scale comes from the first batch (NaNs, no statistics), z's
   // from the file.
@@ -254,24 +254,24 @@ TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
     EvaluateOptions gather = kept;
     gather.threads = threads;
     gather.keep_rows = false;
-    gather.gather = [&](const std::vector<MetricSample>& first) {
+    gather.gather = [&](const std::vector<MetricBins>& first) {
       ++calls;
       EXPECT_EQ(first.size(), 2U);
       chosen.assign(first.size(), {});
       for (std::size_t r = 0; r < first.size(); ++r) {
-        EXPECT_EQ(first[r].rows, 1000U);
-        EXPECT_EQ(first[r].scale, want[r].bins.scale);
-        for (std::size_t i = 0; i < first[r].rows; ++i) {
-          EXPECT_EQ(first[r].flags[i], want[r].flags[i]) << i;
-          if ((want[r].flags[i] & kValid) != 0) {
-            EXPECT_EQ(first[r].metric[i], want[r].metric[i]) << i;
-          }
+        // The first batch's rows (1000), counted in the scan's scale.
+        MetricBinCounter c(want[r].bins.scale);
+        c.add(want[r].metric.data(), want[r].flags.data(), 1000);
+        MetricBins expect;
+        c.flush_into(expect);
+        EXPECT_TRUE(same_bins(first[r], expect)) << r;
+        // Two ranges: about the middle of the first batch's values, and one exact key.
+        std::vector<double> v;
+        for (std::size_t i = 0; i < 1000; ++i) {
+          if ((want[r].flags[i] & kValid) != 0) v.push_back(want[r].metric[i]);
         }
-        // Two ranges: around the sample's middle value, and one exact key.
-        std::vector<double> v(first[r].metric, first[r].metric + first[r].rows);
         std::sort(v.begin(), v.end());
-        chosen[r] = {{order_key(v[300]), order_key(v[600])},
-                     {order_key(v[900]), order_key(v[900])}};
+        chosen[r] = {{order_key(v[300]), order_key(v[600])}, {order_key(v[900]), order_key(v[900])}};
       }
       return chosen;
     };
@@ -307,7 +307,7 @@ TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
     EvaluateOptions bad = kept;
     bad.threads = threads;
     bad.keep_rows = false;
-    bad.gather = [](const std::vector<MetricSample>&) -> std::vector<std::vector<KeyRange>> {
+    bad.gather = [](const std::vector<MetricBins>&) -> std::vector<std::vector<KeyRange>> {
       throw std::runtime_error("chooser failed");
     };
     EXPECT_THROW(evaluate({&by_vdv}, data, bad), std::runtime_error);

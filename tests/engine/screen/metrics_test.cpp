@@ -240,8 +240,11 @@ TEST(EstimateRankKeys, HoldsTheWholeDataRankFromAFairSampleAndLittleElse) {
       lo = std::min(lo, m[i]);
       hi = std::max(hi, m[i]);
     }
-    const MetricSample sample{m.data(), f.data(), kSample, BinScale::covering(lo, hi)};
-    const Counts c = sample_counts(sample);
+    MetricBinCounter counter(BinScale::covering(lo, hi));
+    counter.add(m.data(), f.data(), kSample);
+    MetricBins sample;
+    counter.flush_into(sample);
+    const Counts c = binned_counts(sample);
     const double switch_share = static_cast<double>(c.included) / static_cast<double>(c.valid);
     for (const auto& [need, share] : std::vector<std::pair<std::uint8_t, double>>{
              {kValid | kIncluded, 0.95}, {kValid | kIncluded, 0.5}, {kValid, switch_share}}) {
@@ -278,11 +281,15 @@ TEST(EstimateRankKeys, HoldsTheWholeDataRankFromAFairSampleAndLittleElse) {
   }
   EXPECT_EQ(checked, 75);
   EXPECT_GT(narrow, 30);
-  // No row of the selection in the sample: everything.
+  // No row of the selection in the sample, or no sample: everything.
   const double one = 1.0;
   const std::uint8_t excluded = kValid;
-  EXPECT_EQ(estimate_rank_keys({&one, &excluded, 1, BinScale{}}, kValid | kIncluded, 0.95),
-            KeyRange{});
+  MetricBinCounter counter(BinScale{});
+  counter.add(&one, &excluded, 1);
+  MetricBins none;
+  counter.flush_into(none);
+  EXPECT_EQ(estimate_rank_keys(none, kValid | kIncluded, 0.95), KeyRange{});
+  EXPECT_EQ(estimate_rank_keys(MetricBins{}, kValid, 0.5), KeyRange{});
 }
 
 TEST(BinnedMetric, RefusesRowsWithoutBins) {
