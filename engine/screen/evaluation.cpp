@@ -35,8 +35,7 @@ struct Worker {
   std::vector<std::uint16_t> n_failed;                  // per row of a batch
   std::vector<MetricBinCounter> bins;                   // per rule set, when asked
   std::size_t rows_binned = 0;                          // since the bins were last flushed
-  // Without kept rows: one program batch's metric and flags, and the gathered rows.
-  RowVector<double> metric;
+  // Without kept rows: one program batch's flags, and the gathered rows.
   RowVector<std::uint8_t> flags;
   std::vector<GatheredBins> gathered;  // per rule set
 };
@@ -67,7 +66,9 @@ void record(const expr::BatchOutput& res, std::size_t n, const double* metric, d
   const std::uint8_t* valid = res.valid.data();
   const std::uint8_t* included = res.included.data();
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  for (std::size_t i = 0; i < n; ++i) m[i] = valid[i] != 0 ? metric[i] : kNaN;
+  if (m != nullptr) {
+    for (std::size_t i = 0; i < n; ++i) m[i] = valid[i] != 0 ? metric[i] : kNaN;
+  }
   for (std::size_t i = 0; i < n; ++i) {
     flags[i] = static_cast<std::uint8_t>((valid[i] != 0 ? kValid : 0) |
                                          (included[i] != 0 ? kIncluded : 0));
@@ -75,20 +76,26 @@ void record(const expr::BatchOutput& res, std::size_t n, const double* metric, d
   // A requirement fails a valid row that it does not pass; it alone excludes the row
   // when no other requirement fails it.
   const std::size_t nq = res.passes.size();
-  n_failed.assign(n, 0);
-  std::uint16_t* nf = n_failed.data();
-  for (std::size_t q = 0; q < nq; ++q) {
-    const std::uint8_t* p = res.passes[q].data();
+  if (nq == 1) {  // a lone requirement alone excludes every row it fails
+    const std::uint8_t* p = res.passes[0].data();
     std::uint32_t f = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      const auto fail = static_cast<std::uint8_t>(valid[i] & (p[i] ^ 1U));
-      f += fail;
-      nf[i] = static_cast<std::uint16_t>(nf[i] + fail);
-    }
-    fails[q] += f;
-    if (nq == 1) alone[q] += f;
+    for (std::size_t i = 0; i < n; ++i) f += static_cast<std::uint8_t>(valid[i] & (p[i] ^ 1U));
+    fails[0] += f;
+    alone[0] += f;
   }
   if (nq > 1) {
+    n_failed.assign(n, 0);
+    std::uint16_t* nf = n_failed.data();
+    for (std::size_t q = 0; q < nq; ++q) {
+      const std::uint8_t* p = res.passes[q].data();
+      std::uint32_t f = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto fail = static_cast<std::uint8_t>(valid[i] & (p[i] ^ 1U));
+        f += fail;
+        nf[i] = static_cast<std::uint16_t>(nf[i] + fail);
+      }
+      fails[q] += f;
+    }
     for (std::size_t q = 0; q < nq; ++q) {
       const std::uint8_t* p = res.passes[q].data();
       std::uint32_t a = 0;
@@ -190,7 +197,6 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
       max_batch = std::max(max_batch, w.programs.back().max_batch());
     }
     if (!options.keep_rows) {
-      w.metric.resize(max_batch);
       w.flags.resize(max_batch);
       w.gathered.resize(rule_sets.size());
     }
@@ -429,9 +435,10 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
                                                                   : nullptr);
               }
               prog.run(in, w.result, decided[b][r]);
-              // The row outputs: kept, or scratch (the first batch's flags kept for the
-              // chooser).
-              double* m = w.metric.data();
+              // The row outputs: kept, or flags in scratch (the first batch's kept for the
+              // chooser) beside the metric as decoded (the bins read only the valid rows).
+              const double* metric = view.values[metric_col[r]] + start;
+              double* m = nullptr;
               std::uint8_t* f = w.flags.data();
               if (options.keep_rows) {
                 m = out[r].metric.data() + base + start;
@@ -439,14 +446,15 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
               } else if (b == 0) {
                 f = first_flags[r].data() + start;
               }
-              record(w.result, rows, view.values[metric_col[r]] + start, m, f, base + start, view,
-                     start, id_column, static_cast<std::int64_t>(base), options.per_row_detail,
-                     out[r], w.fails[r], w.alone[r], w.n_failed);
+              record(w.result, rows, metric, m, f, base + start, view, start, id_column,
+                     static_cast<std::int64_t>(base), options.per_row_detail, out[r], w.fails[r],
+                     w.alone[r], w.n_failed);
+              const double* binned = m != nullptr ? m : metric;
               if (!options.metric_bins) continue;
               if (!options.keep_rows && b != 0) {
-                w.bins[r].add(m, f, rows, spans[r], &w.gathered[r]);
+                w.bins[r].add(binned, f, rows, spans[r], &w.gathered[r]);
               } else {
-                w.bins[r].add(m, f, rows);
+                w.bins[r].add(binned, f, rows);
               }
             }
           }
