@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <array>
+#include <bit>
 #include <cstring>
 
 #include "engine/diag/diagnostic.hpp"
@@ -17,6 +19,181 @@ std::int64_t unzigzag(std::uint64_t v) {
 std::uint64_t zigzag(std::int64_t v) {
   return (static_cast<std::uint64_t>(v) << 1) ^ static_cast<std::uint64_t>(v >> 63);
 }
+
+// ---- the quick skip ----
+// Skipping is most of opening a wide file: read_file_metadata_deferred skips ~2,000
+// column chunks of ~18 fields each, and the general path below (a call, a depth check
+// and a bounds-checked read per byte) cost ~100 instructions a field. The quick skip
+// walks a value over raw bytes instead and vouches for it only if the general path
+// would accept exactly those bytes: every field header short, every varint ended
+// within 10 bytes, every length and list size (here: of up to 5 varint bytes) within
+// the data, nesting at most `levels` deep, and the value not within the last kRoom
+// bytes of the data. Otherwise it returns false and the general path skips the value
+// from its first byte, so what is accepted and every error raised are its own.
+
+// What the quick skip does with a value, by wire type.
+enum class Quick : std::uint8_t { stop, none, byte, varint, dbl, binary, list, structure, general };
+constexpr Quick kOfType[16] = {Quick::stop,      Quick::none,    Quick::none,    Quick::byte,
+                               Quick::varint,    Quick::varint,  Quick::varint,  Quick::dbl,
+                               Quick::binary,    Quick::list,    Quick::list,    Quick::general,
+                               Quick::structure, Quick::general, Quick::general, Quick::general};
+// By field header byte: type 0 is a STOP whatever the high nibble (as next_field reads
+// it); a zero delta means the id follows as a varint, left to the general path.
+constexpr std::array<Quick, 256> kOfHeader = [] {
+  std::array<Quick, 256> t{};
+  for (std::size_t b = 0; b < t.size(); ++b) {
+    t[b] = (b & 0x0f) == 0 ? Quick::stop : (b >> 4) == 0 ? Quick::general : kOfType[b & 0x0f];
+  }
+  return t;
+}();
+// Bytes a step may read unchecked: a field header, then a varint of up to 10 bytes or a
+// length of up to 5.
+constexpr std::ptrdiff_t kRoom = 16;
+// How many structs and lists the quick skip opens one inside another, the value's own
+// included (ColumnChunk > ColumnMetaData > a list of PageEncodingStats > its structs
+// is 4). The general path refuses 32.
+constexpr int kQuickLevels = 6;
+
+static_assert(std::endian::native == std::endian::little, "varints are scanned 8 bytes at a time");
+
+// A varint at q (kRoom bytes there): read_varint takes up to 10 bytes.
+[[gnu::always_inline]] inline bool quick_varint(const std::uint8_t*& q) {
+  std::uint64_t w;
+  std::memcpy(&w, q, 8);
+  const std::uint64_t ends = ~w & 0x8080808080808080U;  // bytes without a continuation bit
+  if (ends != 0) {
+    q += std::countr_zero(ends) / 8 + 1;
+    return true;
+  }
+  for (int k = 8; k < 10; ++k) {
+    if ((q[k] & 0x80) == 0) {
+      q += k + 1;
+      return true;
+    }
+  }
+  return false;
+}
+
+// A length of at most 5 varint bytes (kRoom bytes at q).
+[[gnu::always_inline]] inline bool quick_length(const std::uint8_t*& q, std::uint64_t& n) {
+  n = 0;
+  for (int k = 0; k < 5; ++k) {
+    n |= static_cast<std::uint64_t>(q[k] & 0x7f) << (7 * k);
+    if ((q[k] & 0x80) == 0) {
+      q += k + 1;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool fits(std::uint64_t n, const std::uint8_t* q, const std::uint8_t* end) {
+  return n <= static_cast<std::uint64_t>(end - q);
+}
+
+// A number or a string (kRoom bytes at q). (This and quick_list are always inlined:
+// GCC 12 otherwise makes a call of each field, which costs as much as the field.)
+[[gnu::always_inline]] inline bool quick_scalar(Quick k, const std::uint8_t*& q,
+                                                const std::uint8_t* end) {
+  switch (k) {
+    case Quick::byte:
+      ++q;
+      return true;
+    case Quick::varint:
+      return quick_varint(q);
+    case Quick::dbl:
+      q += 8;
+      return true;
+    case Quick::binary: {
+      std::uint64_t n = 0;
+      if (!quick_length(q, n) || !fits(n, q, end)) return false;
+      q += n;
+      return true;
+    }
+    default:
+      return false;
+  }
+}
+
+struct IgnoreIds {
+  void operator()(std::int16_t /*id*/) const {}
+};
+
+template <class OnField>
+bool quick_struct(const std::uint8_t*& q, const std::uint8_t* end, int levels, OnField&& on_field);
+
+// A list or set of scalars or structs (kRoom bytes at q); a list of lists is the
+// general path's. `levels`: the structs and lists that may open, this one included.
+[[gnu::always_inline]] inline bool quick_list(const std::uint8_t*& q, const std::uint8_t* end,
+                                              int levels) {
+  if (levels <= 0) return false;
+  const std::uint8_t h = *q++;
+  const Quick e = kOfType[h & 0x0f];
+  std::uint64_t n = h >> 4;
+  if (n == 15 && !quick_length(q, n)) return false;
+  if (!fits(n, q, end)) return false;  // read_list_header's check
+  if (e == Quick::none) {              // booleans: a byte each in a list
+    q += n;
+    return true;
+  }
+  for (std::uint64_t j = 0; j < n; ++j) {
+    if (end - q < kRoom) return false;
+    const bool ok = e == Quick::structure ? quick_struct(q, end, levels - 1, IgnoreIds{})
+                                          : quick_scalar(e, q, end);
+    if (!ok) return false;
+  }
+  return true;
+}
+
+// A struct's fields through its STOP, q at the first; `on_field(id)` is told each id.
+// `levels` as in quick_list.
+template <class OnField>
+bool quick_struct(const std::uint8_t*& q, const std::uint8_t* end, int levels, OnField&& on_field) {
+  if (levels <= 0) return false;
+  const std::uint8_t* r = q;  // a local: through the reference it was stored every field
+  std::int16_t id = 0;
+  while (end - r >= kRoom) {
+    const std::uint8_t b = *r++;
+    const Quick k = kOfHeader[b];
+    // The kinds most frequent in a ColumnChunk first: numbers, strings, booleans.
+    bool ok = true;
+    if (k == Quick::varint) {
+      ok = quick_varint(r);
+    } else if (k == Quick::binary) {
+      ok = quick_scalar(k, r, end);
+    } else if (k == Quick::none) {
+      // a boolean: the header is the value
+    } else if (k == Quick::stop) {
+      q = r;
+      return true;
+    } else if (k == Quick::list) {
+      ok = quick_list(r, end, levels - 1);
+    } else if (k == Quick::structure) {
+      ok = quick_struct(r, end, levels - 1, IgnoreIds{});
+    } else {
+      ok = quick_scalar(k, r, end);  // false for a long header
+    }
+    if (!ok) return false;
+    id = static_cast<std::int16_t>(id + (b >> 4));
+    on_field(id);
+  }
+  return false;
+}
+
+// Any value but a boolean field's (which has no bytes), q at its first byte.
+bool quick_value(CType t, const std::uint8_t*& q, const std::uint8_t* end) {
+  if (end - q < kRoom) return false;
+  const Quick k = kOfType[static_cast<std::uint8_t>(t) & 0x0f];
+  switch (k) {
+    case Quick::list:
+      return quick_list(q, end, kQuickLevels);
+    case Quick::structure:
+      return quick_struct(q, end, kQuickLevels, IgnoreIds{});
+    default:
+      return quick_scalar(k, q, end);
+  }
+}
+
 }  // namespace
 
 CompactReader::CompactReader(std::span<const std::uint8_t> data, std::string file,
@@ -129,7 +306,45 @@ void CompactReader::expect(const FieldHeader& h, CType want) {
                    static_cast<int>(want)));
 }
 
-void CompactReader::skip(CType type) { skip_depth(type, 0); }
+bool CompactReader::quick_allowed(int depth) const {
+  // A value the quick skip takes opens at most kQuickLevels structs and lists, so its
+  // innermost values lie kQuickLevels below `depth`: where the general path could
+  // refuse that nesting (skip_depth, struct_begin), it is the one to skip.
+  return depth + kQuickLevels < kMaxDepth && last_ids_.size() + kQuickLevels < kMaxDepth;
+}
+
+bool CompactReader::quick_skip(CType type, int depth) {
+  if (!quick_allowed(depth)) return false;
+  const std::uint8_t* q = data_.data() + pos_;
+  if (!quick_value(type, q, data_.data() + data_.size())) return false;
+  pos_ = static_cast<std::size_t>(q - data_.data());
+  return true;
+}
+
+void CompactReader::skip(CType type) {
+  if (!quick_skip(type, 0)) skip_depth(type, 0);
+}
+
+bool CompactReader::skip_struct_noting(std::int16_t id) {
+  if (quick_allowed(0)) {
+    bool seen = false;
+    const std::uint8_t* q = data_.data() + pos_;
+    if (quick_struct(q, data_.data() + data_.size(), kQuickLevels,
+                     [&](std::int16_t field) { seen = seen || field == id; })) {
+      pos_ = static_cast<std::size_t>(q - data_.data());
+      return seen;
+    }
+  }
+  bool seen = false;
+  struct_begin();
+  FieldHeader h;
+  while (next_field(h)) {
+    seen = seen || h.id == id;
+    skip(h.type);
+  }
+  struct_end();
+  return seen;
+}
 
 void CompactReader::skip_depth(CType type, int depth) {
   if (depth > kMaxDepth) fail("structures nested too deeply");
@@ -158,7 +373,7 @@ void CompactReader::skip_depth(CType type, int depth) {
         // In lists a boolean is one byte.
         if (h.element == CType::bool_true || h.element == CType::bool_false) {
           read_byte();
-        } else {
+        } else if (!quick_skip(h.element, depth + 1)) {
           skip_depth(h.element, depth + 1);
         }
       }
@@ -178,7 +393,9 @@ void CompactReader::skip_depth(CType type, int depth) {
     case CType::structure: {
       struct_begin();
       FieldHeader h;
-      while (next_field(h)) skip_depth(h.type, depth + 1);
+      while (next_field(h)) {
+        if (!quick_skip(h.type, depth + 1)) skip_depth(h.type, depth + 1);
+      }
       struct_end();
       return;
     }

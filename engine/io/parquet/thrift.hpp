@@ -67,7 +67,13 @@ class CompactReader {
   double read_double();
   std::string_view read_binary();
   ListHeader read_list_header();
+  // Skips a value, checking its structure all the way down (wire types, lengths,
+  // bounds, nesting). Well-formed values take a quick path over the raw bytes (see
+  // thrift.cpp); anything else the general one, which raises the errors.
   void skip(CType type);
+  // Skips a struct's fields, the reader at the first of them, as skip does, and tells
+  // whether one has id `id`: for a caller that only needs to know that it is there.
+  bool skip_struct_noting(std::int16_t id);
 
   // Throws `parquet-corrupt-thrift` unless `h.type` is `want` (booleans: either).
   void expect(const FieldHeader& h, CType want);
@@ -86,6 +92,10 @@ class CompactReader {
   std::uint64_t read_varint();
   std::uint8_t read_byte();
   void skip_depth(CType type, int depth);
+  // The quick skip (thrift.cpp) of a value at `depth`, if it vouches for the value;
+  // false, with nothing read, if not.
+  [[nodiscard]] bool quick_allowed(int depth) const;
+  bool quick_skip(CType type, int depth);
 
   std::span<const std::uint8_t> data_;
   std::size_t pos_ = 0;
