@@ -13,6 +13,7 @@ add_library(mountscreen_io
   output_file.cpp
   parquet/thrift.cpp
   parquet/metadata.cpp
+  parquet/footer.cpp
   parquet/codec.cpp
   parquet/column_statistics.cpp
   parquet/encoding.cpp

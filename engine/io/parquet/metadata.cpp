@@ -297,6 +297,8 @@ ColumnMetaData read_column_meta(CompactReader& r) {
   return m;
 }
 
+}  // namespace
+
 ColumnChunk read_column_chunk(CompactReader& r) {
   ColumnChunk c;
   read_struct(r, [&](const FieldHeader& h) {
@@ -318,12 +320,31 @@ ColumnChunk read_column_chunk(CompactReader& r) {
   return c;
 }
 
-RowGroup read_row_group(CompactReader& r) {
+namespace {
+
+// The ColumnChunk is skipped, not parsed (see read_file_metadata_deferred): the skip
+// walks every nested field, so its structure is checked all the same.
+ChunkSpan skip_column_chunk(CompactReader& r) {
+  const std::size_t from = r.position();
+  ChunkSpan span;
+  span.has_meta_data = r.skip_struct_noting(3);
+  // A footer's length is a 4-byte field, so its offsets fit.
+  span.offset = static_cast<std::uint32_t>(from);
+  span.size = static_cast<std::uint32_t>(r.position() - from);
+  return span;
+}
+
+// With `spans`, the column chunks are skipped and their spans listed there instead.
+RowGroup read_row_group(CompactReader& r, std::vector<ChunkSpan>* spans) {
   RowGroup g;
   read_struct(r, [&](const FieldHeader& h) {
     switch (h.id) {
       case 1:
-        list_into(r, h, CType::structure, g.columns, [&] { return read_column_chunk(r); });
+        if (spans != nullptr) {
+          list_into(r, h, CType::structure, *spans, [&] { return skip_column_chunk(r); });
+        } else {
+          list_into(r, h, CType::structure, g.columns, [&] { return read_column_chunk(r); });
+        }
         return true;
       case 2:
         g.total_byte_size = i64(r, h);
@@ -338,9 +359,8 @@ RowGroup read_row_group(CompactReader& r) {
   return g;
 }
 
-}  // namespace
-
-FileMetaData read_file_metadata(CompactReader& r) {
+// With `chunks`, every row group's column chunks are skipped (read_row_group).
+FileMetaData parse_file_metadata(CompactReader& r, std::vector<std::vector<ChunkSpan>>* chunks) {
   FileMetaData m;
   read_struct(r, [&](const FieldHeader& h) {
     switch (h.id) {
@@ -354,7 +374,10 @@ FileMetaData read_file_metadata(CompactReader& r) {
         m.num_rows = i64(r, h);
         return true;
       case 4:
-        list_into(r, h, CType::structure, m.row_groups, [&] { return read_row_group(r); });
+        list_into(r, h, CType::structure, m.row_groups, [&] {
+          if (chunks == nullptr) return read_row_group(r, nullptr);
+          return read_row_group(r, &chunks->emplace_back());
+        });
         return true;
       case 5:
         list(r, h, CType::structure, [&] {
@@ -384,6 +407,16 @@ FileMetaData read_file_metadata(CompactReader& r) {
     }
   });
   return m;
+}
+
+}  // namespace
+
+FileMetaData read_file_metadata(CompactReader& r) { return parse_file_metadata(r, nullptr); }
+
+DeferredFileMetaData read_file_metadata_deferred(CompactReader& r) {
+  DeferredFileMetaData d;
+  d.meta = parse_file_metadata(r, &d.chunks);
+  return d;
 }
 
 PageHeader read_page_header(CompactReader& r) {

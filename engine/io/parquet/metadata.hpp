@@ -129,7 +129,30 @@ struct PageHeader {
   std::optional<DataPageHeaderV2> data_v2;
 };
 
+// Where one ColumnChunk struct lies in the footer bytes, for a reader that parses it
+// later (read_column_chunk on exactly these bytes gives what read_file_metadata would).
+struct ChunkSpan {
+  std::uint32_t offset = 0;    // from the first byte of the footer reader's data
+  std::uint32_t size = 0;      // through the struct's STOP byte
+  bool has_meta_data = false;  // field 3 (ColumnMetaData) is present, whatever its wire type
+};
+
+// FileMetaData with its column chunks left unparsed: `meta.row_groups[g].columns` is
+// empty and `chunks[g]` says where each of them lies instead.
+struct DeferredFileMetaData {
+  FileMetaData meta;
+  std::vector<std::vector<ChunkSpan>> chunks;  // [row group][column chunk]
+};
+
 FileMetaData read_file_metadata(CompactReader& r);
+// The same, but each ColumnChunk is only skipped: a wide file's footer is mostly
+// column chunks, of which a scan reads a few. Skipping still checks the chunk's
+// structure (field types, lengths, bounds, nesting), so structurally corrupt bytes
+// fail here as in read_file_metadata; what only parsing sees (a known field of the
+// wrong wire type, an i32 out of range) is left to read_column_chunk.
+DeferredFileMetaData read_file_metadata_deferred(CompactReader& r);
+// One ColumnChunk struct, `r` at its first field header (a span's first byte).
+ColumnChunk read_column_chunk(CompactReader& r);
 PageHeader read_page_header(CompactReader& r);
 
 void write_file_metadata(CompactWriter& w, const FileMetaData& m);

@@ -21,6 +21,7 @@
 #include "engine/diag/suggest.hpp"
 #include "engine/io/parquet/codec.hpp"
 #include "engine/io/parquet/encoding.hpp"
+#include "engine/io/parquet/footer.hpp"
 #include "engine/io/parquet/metadata.hpp"
 #include "engine/io/parquet/thrift.hpp"
 
@@ -116,7 +117,7 @@ struct Leaf {
 
 struct Part {
   std::shared_ptr<const Source> source;
-  FileMetaData meta;
+  std::unique_ptr<const Footer> footer;  // owns the footer's bytes
 };
 
 struct GroupRef {
@@ -286,7 +287,7 @@ ChunkInfo chunk_info(const ColumnMetaData& m, const ColumnDescriptor& d) {
   return c;
 }
 
-FileMetaData read_footer(const Source& src) {
+std::unique_ptr<const Footer> read_footer(const Source& src) {
   const std::string& file = src.name();
   const std::uint64_t size = src.size();
   if (size < 12) {
@@ -318,10 +319,10 @@ FileMetaData read_footer(const Source& src) {
          "the file is truncated or corrupt");
   }
   const std::uint64_t footer_at = size - 8 - footer_len;
-  std::vector<std::uint8_t> footer(footer_len);
-  src.read(footer_at, footer_len, footer.data());
-  CompactReader r(footer, file, footer_at, "file footer");
-  FileMetaData m = read_file_metadata(r);
+  auto footer = std::make_unique_for_overwrite<std::uint8_t[]>(footer_len);
+  src.read(footer_at, footer_len, footer.get());
+  auto parsed = std::make_unique<const Footer>(std::move(footer), footer_len, file, footer_at);
+  const FileMetaData& m = parsed->meta();
   if (m.schema.empty())
     fail("parquet-corrupt-metadata", file, footer_at, "the footer has no schema");
   std::int64_t rows = 0;
@@ -335,10 +336,11 @@ FileMetaData read_footer(const Source& src) {
     fail("parquet-corrupt-metadata", file, footer_at,
          fmt::format("the footer says {} rows but its row groups hold {}", m.num_rows, rows));
   }
-  return m;
+  return parsed;
 }
 
-std::vector<Leaf> leaves_of(const FileMetaData& m, const std::string& file) {
+std::vector<Leaf> leaves_of(const Footer& footer, const std::string& file) {
+  const FileMetaData& m = footer.meta();
   std::vector<Leaf> leaves;
   const SchemaElement& root = m.schema[0];
   std::size_t i = 1;
@@ -349,11 +351,11 @@ std::vector<Leaf> leaves_of(const FileMetaData& m, const std::string& file) {
     }
     walk_schema(m.schema, i, "", 0, 0, leaves, file);
   }
-  for (const RowGroup& g : m.row_groups) {
-    if (g.columns.size() != leaves.size()) {
+  for (std::size_t g = 0; g < m.row_groups.size(); ++g) {
+    if (footer.num_chunks(g) != leaves.size()) {
       fail("parquet-corrupt-metadata", file, std::nullopt,
-           fmt::format("a row group has {} column chunks for {} schema columns", g.columns.size(),
-                       leaves.size()));
+           fmt::format("a row group has {} column chunks for {} schema columns",
+                       footer.num_chunks(g), leaves.size()));
     }
   }
   return leaves;
@@ -956,18 +958,19 @@ struct ParquetReader::Impl {
     }
     const GroupRef& ref = groups[group];
     const Part& part = parts[ref.part];
-    const RowGroup& rg = part.meta.row_groups[ref.group];
-    return ChunkDecoder(*part.source, *rg.columns[leaf.chunk_index].meta_data, leaf, rg.num_rows,
-                        options, workspaces[worker]);
+    return ChunkDecoder(*part.source, part.footer->column_meta(ref.group, leaf.chunk_index), leaf,
+                        part.footer->meta().row_groups[ref.group].num_rows, options,
+                        workspaces[worker]);
   }
 
   void add_part(std::shared_ptr<const Source> src) {
     Part p{src, read_footer(*src)};
-    std::vector<Leaf> l = leaves_of(p.meta, src->name());
+    const FileMetaData& meta = p.footer->meta();
+    std::vector<Leaf> l = leaves_of(*p.footer, src->name());
     if (parts.empty()) {
       leaves = std::move(l);
       for (const Leaf& leaf : leaves) schema.push_back(leaf.descriptor);
-      for (const KeyValue& e : p.meta.key_value_metadata) kv.push_back({e.key, e.value});
+      for (const KeyValue& e : meta.key_value_metadata) kv.push_back({e.key, e.value});
     } else {
       bool same = l.size() == leaves.size();
       for (std::size_t i = 0; same && i < l.size(); ++i) {
@@ -979,10 +982,9 @@ struct ParquetReader::Impl {
              "every part file of a dataset directory must have the same columns and types");
       }
     }
-    for (std::size_t g = 0; g < p.meta.row_groups.size(); ++g) {
-      const RowGroup& rg = p.meta.row_groups[g];
+    for (std::size_t g = 0; g < meta.row_groups.size(); ++g) {
       for (const Leaf& leaf : leaves) {
-        if (!rg.columns[leaf.chunk_index].meta_data) {
+        if (!p.footer->has_meta_data(g, leaf.chunk_index)) {
           fail("parquet-corrupt-metadata", src->name(), std::nullopt,
                fmt::format("column '{}' of row group {} has no metadata", leaf.descriptor.name, g));
         }
@@ -990,7 +992,7 @@ struct ParquetReader::Impl {
       chunks.emplace_back(leaves.size());
       groups.push_back({parts.size(), g});
     }
-    num_rows += p.meta.num_rows;
+    num_rows += meta.num_rows;
     files.push_back(src->name());
     parts.push_back(std::move(p));
   }
@@ -1038,7 +1040,7 @@ std::int64_t ParquetReader::num_rows() const { return impl_->num_rows; }
 std::size_t ParquetReader::num_row_groups() const { return impl_->groups.size(); }
 std::int64_t ParquetReader::row_group_rows(std::size_t g) const {
   const GroupRef& r = impl_->groups.at(g);
-  return impl_->parts[r.part].meta.row_groups[r.group].num_rows;
+  return impl_->parts[r.part].footer->meta().row_groups[r.group].num_rows;
 }
 const ChunkInfo& ParquetReader::chunk(std::size_t g, std::size_t c) const {
   std::optional<ChunkInfo>& info = impl_->chunks.at(g).at(c);
@@ -1046,14 +1048,14 @@ const ChunkInfo& ParquetReader::chunk(std::size_t g, std::size_t c) const {
   if (!info) {
     const GroupRef& ref = impl_->groups[g];
     const Leaf& leaf = impl_->leaves[c];
-    const RowGroup& rg = impl_->parts[ref.part].meta.row_groups[ref.group];
-    info = chunk_info(*rg.columns[leaf.chunk_index].meta_data, leaf.descriptor);
+    info = chunk_info(impl_->parts[ref.part].footer->column_meta(ref.group, leaf.chunk_index),
+                      leaf.descriptor);
   }
   return *info;
 }
-int ParquetReader::format_version() const { return impl_->parts.front().meta.version; }
+int ParquetReader::format_version() const { return impl_->parts.front().footer->meta().version; }
 const std::optional<std::string>& ParquetReader::created_by() const {
-  return impl_->parts.front().meta.created_by;
+  return impl_->parts.front().footer->meta().created_by;
 }
 const std::vector<std::string>& ParquetReader::files() const { return impl_->files; }
 
@@ -1143,8 +1145,8 @@ void ParquetReader::read_row_groups(std::size_t first,
   std::vector<std::pair<std::size_t, std::size_t>> work_items;
   for (std::size_t k = 0; k < count; ++k) {
     const GroupRef& ref = impl_->groups[first + k];
-    out[k].num_rows =
-        static_cast<std::size_t>(impl_->parts[ref.part].meta.row_groups[ref.group].num_rows);
+    out[k].num_rows = static_cast<std::size_t>(
+        impl_->parts[ref.part].footer->meta().row_groups[ref.group].num_rows);
     out[k].columns.resize(per_group[k].size());
     for (std::size_t c = 0; c < per_group[k].size(); ++c) work_items.emplace_back(k, c);
   }
@@ -1213,14 +1215,12 @@ Table read_parquet_bytes(std::span<const std::uint8_t> bytes, const std::string&
   // Decode every supported column of every row group through the same path.
   Table all;
   for (std::size_t g = 0; g < impl.groups.size(); ++g) {
-    const RowGroup& rg = impl.parts[0].meta.row_groups[g];
+    const RowGroup& rg = impl.parts[0].footer->meta().row_groups[g];
     Table t;
     for (const Leaf& leaf : impl.leaves) {
       if (leaf.descriptor.value_type == ValueType::unsupported) continue;
       if (impl.workspaces.empty()) impl.workspaces.resize(1);
-      ChunkDecoder dec(*impl.parts[0].source, *rg.columns[leaf.chunk_index].meta_data, leaf,
-                       rg.num_rows, impl.options, impl.workspaces[0]);
-      t.columns.push_back(dec.decode());
+      t.columns.push_back(impl.decoder(g, leaf, 0, "read_parquet_bytes").decode());
     }
     if (g == 0) {
       all = std::move(t);

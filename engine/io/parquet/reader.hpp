@@ -14,8 +14,11 @@
 // one table.
 //
 // Errors in the input are InputError with a `parquet-…` code, the file name and the
-// byte offset of the offending structure. The reader is not thread-safe; use one per
-// thread (a reader is cheap to copy: parts share their open file).
+// byte offset of the offending structure. The footer's column chunk entries are parsed
+// on first use (footer.hpp): opening checks their structure and that each has its
+// metadata, and an entry that is well-formed but wrong (a field of the wrong type) is
+// reported by the first call that needs it (read_*, chunk), with the same error. The reader is not
+// thread-safe; use one per thread (a reader is cheap to copy: parts share their open file).
 #pragma once
 
 #include <cstdint>

@@ -116,4 +116,12 @@ inline Diagnostic expect_input_error(const std::function<void()>& f) {
   return {};
 }
 
+// The same error: code, message, file and byte offset.
+inline void expect_same_diagnostic(const Diagnostic& got, const Diagnostic& want) {
+  EXPECT_EQ(got.code, want.code);
+  EXPECT_EQ(got.message, want.message);
+  EXPECT_EQ(got.span.file, want.span.file);
+  EXPECT_EQ(got.span.byte_offset, want.span.byte_offset);
+}
+
 }  // namespace mountscreen::io::test

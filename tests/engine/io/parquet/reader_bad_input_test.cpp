@@ -56,11 +56,21 @@ std::string page(PageHeader h, const std::string& body) {
   return w.bytes() + body;
 }
 
-// A file of one REQUIRED DOUBLE column "x" with `rows` rows, made of `pages`
-// (already serialised), with the given codec.
-std::string craft(const std::string& pages, std::int64_t rows, int codec, bool has_dict = false,
-                  PhysicalType type = PhysicalType::float64, bool optional = false) {
-  std::string file = "PAR1" + pages;
+std::string le32(std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); }
+
+// "PAR1", the serialised `pages`, then the footer `m`, its length and "PAR1".
+std::string parquet_file(const std::string& pages, const FileMetaData& m) {
+  CompactWriter w;
+  write_file_metadata(w, m);
+  const auto len = static_cast<std::uint32_t>(w.bytes().size());
+  return "PAR1" + pages + w.bytes() + le32(len) + "PAR1";
+}
+
+// The footer of a file of one REQUIRED DOUBLE column "x" with `rows` rows, made of
+// `pages` (already serialised, from byte 4 on), with the given codec.
+FileMetaData craft_meta(const std::string& pages, std::int64_t rows, int codec,
+                        bool has_dict = false, PhysicalType type = PhysicalType::float64,
+                        bool optional = false) {
   FileMetaData m;
   m.version = 1;
   SchemaElement root;
@@ -89,12 +99,13 @@ std::string craft(const std::string& pages, std::int64_t rows, int codec, bool h
   cc.meta_data = cm;
   g.columns.push_back(cc);
   m.row_groups.push_back(g);
-  CompactWriter w;
-  write_file_metadata(w, m);
-  const auto len = static_cast<std::uint32_t>(w.bytes().size());
-  file += w.bytes();
-  file.append(reinterpret_cast<const char*>(&len), 4);
-  return file + "PAR1";
+  return m;
+}
+
+// That file.
+std::string craft(const std::string& pages, std::int64_t rows, int codec, bool has_dict = false,
+                  PhysicalType type = PhysicalType::float64, bool optional = false) {
+  return parquet_file(pages, craft_meta(pages, rows, codec, has_dict, type, optional));
 }
 
 PageHeader data_header(std::int32_t values, int encoding, std::size_t body, std::size_t usize) {
@@ -135,8 +146,6 @@ std::string zstd(const std::string& body) {
            out, 3);
   return out;
 }
-
-std::string le32(std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); }
 
 // `n` values from `first` on, step 0.5.
 std::vector<double> ramp(double first, std::size_t n) {
@@ -349,6 +358,124 @@ TEST(BadInput, CorruptThrift) {
     } catch (const InputError& e) {
       EXPECT_TRUE(e.diagnostics().items().front().code.starts_with("parquet-"));
     }
+  }
+}
+
+// ---- column chunks parsed on first use (footer.hpp) ----
+// At open the footer's ColumnChunk structs are only skipped; each is parsed when it is
+// first used. What a parse of the whole footer at open used to find must still be
+// found, with the same code, message and offset: structural damage and a missing
+// meta_data at open, the rest when the chunk is read.
+
+// Two REQUIRED DOUBLE columns x and y in two row groups of two rows; all four chunks
+// are the same page, {1.5, -2.5}.
+std::string two_columns() {
+  const std::string body = doubles({1.5, -2.5});
+  const std::string pages = page(data_header(2, 0, body.size(), body.size()), body);
+  FileMetaData m = craft_meta(pages, 2, 0);
+  m.schema[0].num_children = 2;
+  m.schema.push_back(m.schema[1]);
+  m.schema[2].name = "y";
+  ColumnChunk y = m.row_groups[0].columns[0];
+  y.meta_data->path_in_schema = {"y"};
+  m.row_groups[0].columns.push_back(y);
+  m.row_groups.push_back(m.row_groups[0]);
+  m.num_rows = 4;
+  return parquet_file(pages, m);
+}
+
+// Where the footer of a file image starts, and where chunk (group, column) lies in it.
+std::size_t footer_at(const std::string& file) {
+  std::uint32_t len;
+  std::memcpy(&len, file.data() + file.size() - 8, 4);
+  return file.size() - 8 - len;
+}
+ChunkSpan chunk_span(const std::string& file, std::size_t group, std::size_t column) {
+  const std::size_t at = footer_at(file);
+  CompactReader r({reinterpret_cast<const std::uint8_t*>(file.data()) + at, file.size() - 8 - at},
+                  "x", 0, "file footer");
+  return read_file_metadata_deferred(r).chunks.at(group).at(column);
+}
+
+// The error a parse of the whole footer gives: what opening the file raised before.
+Diagnostic whole_footer_error(const std::string& file, const std::string& path) {
+  const std::size_t at = footer_at(file);
+  CompactReader r({reinterpret_cast<const std::uint8_t*>(file.data()) + at, file.size() - 8 - at},
+                  path, at, "file footer");
+  return test::expect_input_error([&] { (void)read_file_metadata(r); });
+}
+
+TEST(BadInput, CorruptChunkOfAnUnreadColumnFailsOnlyWhenRead) {
+  // y's chunk in row group 1: file_offset (field 2) an i32 instead of an i64. Well-formed
+  // Thrift, so the file opens and everything else reads; y of row group 1 fails with the
+  // error that opening the file used to raise.
+  std::string bytes = two_columns();
+  const std::size_t at = footer_at(bytes) + chunk_span(bytes, 1, 1).offset;
+  ASSERT_EQ(bytes[at], '\x26');  // delta 2, i64
+  bytes[at] = '\x25';            // delta 2, i32
+  test::TempDir dir;
+  const std::string path = dir.file("y.parquet");
+  test::write_file(path, bytes);
+  const Diagnostic want = whole_footer_error(bytes, path);
+  EXPECT_EQ(want.code, "parquet-corrupt-thrift");
+  EXPECT_EQ(want.span.byte_offset, at + 1);
+
+  const auto r = ParquetReader::open(path);
+  const std::vector<std::size_t> x{0}, y{1};
+  for (std::size_t g = 0; g < 2; ++g) {
+    EXPECT_EQ(r.read_row_group(g, x).columns[0].as<double>(), (std::vector<double>{1.5, -2.5}));
+  }
+  EXPECT_EQ(r.read_row_group(0, y).columns[0].as<double>(), (std::vector<double>{1.5, -2.5}));
+  test::expect_same_diagnostic(test::expect_input_error([&] { (void)r.read_row_group(1, y); }),
+                               want);
+  test::expect_same_diagnostic(test::expect_input_error([&] { (void)r.chunk(1, 1); }), want);
+  r.reserve_workers(1);
+  DoubleChunk c;
+  test::expect_same_diagnostic(test::expect_input_error([&] { r.read_double_chunk(1, 1, c, 0); }),
+                               want);
+  // Through `screen inspect` (which reads every chunk) the same error reaches the user.
+  const Diagnostic cli = read_error(bytes);  // (a file of its own name)
+  EXPECT_EQ(cli.code, want.code);
+  EXPECT_EQ(cli.message, want.message);
+  EXPECT_EQ(cli.span.byte_offset, want.span.byte_offset);
+}
+
+TEST(BadInput, ChunkWithoutMetadataStillFailsAtOpen) {
+  // y's chunk in row group 1 with its meta_data renumbered field 4 (skipped by readers).
+  std::string bytes = two_columns();
+  const ChunkSpan span = chunk_span(bytes, 1, 1);
+  const std::size_t at = bytes.find('\x1c', footer_at(bytes) + span.offset);  // delta 1, struct
+  ASSERT_LT(at, footer_at(bytes) + span.offset + span.size);
+  bytes[at] = '\x2c';
+  test::TempDir dir;
+  const std::string path = dir.file("y.parquet");
+  test::write_file(path, bytes);
+  const Diagnostic d = test::expect_input_error([&] { (void)ParquetReader::open(path); });
+  EXPECT_EQ(d.code, "parquet-corrupt-metadata");
+  EXPECT_EQ(d.message, "column 'y' of row group 1 has no metadata");
+  EXPECT_EQ(d.span.file, path);
+}
+
+TEST(BadInput, StructurallyCorruptChunkStillFailsAtOpen) {
+  // A field of an unknown wire type (13) in y's chunk of row group 1, and the footer cut
+  // short inside that chunk: open fails, with the whole parse's error.
+  const std::string good = two_columns();
+  const std::size_t at = footer_at(good) + chunk_span(good, 1, 1).offset;
+  std::string unknown = good;
+  unknown[at] = '\x2d';
+  std::string cut = good.substr(0, at + 6);
+  const std::string tail = good.substr(good.size() - 8);
+  cut += tail;
+  const auto len = static_cast<std::uint32_t>(at + 6 - footer_at(good));
+  std::memcpy(cut.data() + cut.size() - 8, &len, 4);
+  for (const std::string* b : {&unknown, &cut}) {
+    test::TempDir dir;
+    const std::string path = dir.file("y.parquet");
+    test::write_file(path, *b);
+    const Diagnostic want = whole_footer_error(*b, path);
+    EXPECT_EQ(want.code, "parquet-corrupt-thrift");
+    test::expect_same_diagnostic(test::expect_input_error([&] { (void)ParquetReader::open(path); }),
+                                 want);
   }
 }
 

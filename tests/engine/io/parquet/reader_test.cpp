@@ -10,7 +10,9 @@
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
+#include <thread>
 
 #include "engine/io/parquet/metadata.hpp"
 #include "engine/io/parquet/thrift.hpp"
@@ -305,6 +307,62 @@ TEST(ParquetReader, ThreadsAndBatchingDoNotChangeWhatIsRead) {
   }
   const std::vector<std::string> bad{"c_double"};
   EXPECT_THROW(parallel.read_row_groups(4, 2, parallel.resolve(bad), batch), std::out_of_range);
+}
+
+TEST(ParquetReader, ConcurrentFirstUseOfChunksAgreesWithSerialUse) {
+  // The footer's column chunks are parsed on first use (footer.hpp): threads asking for
+  // the same chunks of a fresh reader at once, each in an order of its own, must see
+  // what one thread sees. (Run under the asan preset too.)
+  const std::string file = fixture("flat_rowgroups.parquet");
+  const auto serial = ParquetReader::open(file);
+  const auto shared = ParquetReader::open(file);
+  const std::size_t groups = serial.num_row_groups(), columns = serial.schema().size();
+  ASSERT_GT(groups, 1u);
+  constexpr unsigned kThreads = 4;
+  shared.reserve_workers(kThreads);
+  std::vector<std::vector<Column>> got(kThreads, std::vector<Column>(groups * columns));
+  std::vector<std::vector<std::optional<std::int64_t>>> nulls(
+      kThreads, std::vector<std::optional<std::int64_t>>(groups * columns));
+  {
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < kThreads; ++t) {
+      pool.emplace_back([&, t] {
+        std::vector<std::size_t> order(groups * columns);
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+        std::shuffle(order.begin(), order.end(), std::mt19937(t));
+        for (std::size_t i : order) {
+          const std::size_t g = i / columns, c = i % columns;
+          nulls[t][i] = shared.chunk(g, c).statistics.null_count;
+          if (shared.schema()[c].value_type != ValueType::unsupported) {
+            shared.read_chunk(g, c, got[t][i], t);
+          }
+        }
+      });
+    }
+    for (std::thread& th : pool) th.join();
+  }
+  for (std::size_t i = 0; i < groups * columns; ++i) {
+    const std::size_t g = i / columns, c = i % columns;
+    const std::vector<std::size_t> one{c};
+    const bool readable = serial.schema()[c].value_type != ValueType::unsupported;
+    const Table want = readable ? serial.read_row_group(g, one) : Table{};
+    for (unsigned t = 0; t < kThreads; ++t) {
+      EXPECT_EQ(nulls[t][i], serial.chunk(g, c).statistics.null_count) << i;
+      if (!readable) continue;
+      const Column& a = got[t][i];
+      const Column& b = want.columns[0];
+      EXPECT_EQ(a.validity, b.validity) << i;
+      ASSERT_EQ(a.size(), b.size()) << i;
+      if (b.descriptor.value_type == ValueType::float64) {
+        for (std::size_t k = 0; k < b.size(); ++k) {
+          const double u = a.as<double>()[k], v = b.as<double>()[k];
+          EXPECT_TRUE(u == v || (std::isnan(u) && std::isnan(v))) << i << " row " << k;
+        }
+      } else if (b.descriptor.value_type != ValueType::float32) {
+        EXPECT_TRUE(a.values == b.values) << i;
+      }
+    }
+  }
 }
 
 TEST(ParquetReader, ZeroRowsHasSchemaAndNoGroups) {
