@@ -225,6 +225,26 @@ double included_percentile(const RuleSetRows& rows, double p) {
 
 // ---- BinnedMetric ----
 
+namespace {
+
+// The rows of bin `b` holding every flag of `need` (kValid, or kValid | kIncluded).
+std::int64_t in_bin(const MetricBins& bins, std::size_t b, std::uint8_t need) {
+  return (need & kIncluded) != 0 ? bins.included[b] : bins.included[b] + bins.excluded[b];
+}
+
+// The bin holding rank k (0-based) of the rows holding `need`, and how many such rows
+// lie in the bins below it.
+std::pair<std::size_t, std::int64_t> bin_of_rank(const MetricBins& bins, std::uint8_t need,
+                                                 std::int64_t k) {
+  std::int64_t before = 0;
+  std::size_t b = 0;
+  while (b + 1 < kMetricBins && before + in_bin(bins, b, need) <= k)
+    before += in_bin(bins, b++, need);
+  return {b, before};
+}
+
+}  // namespace
+
 Counts binned_counts(const MetricBins& bins) {
   Counts c;
   for (std::size_t b = 0; b < bins.included.size(); ++b) {
@@ -237,26 +257,20 @@ Counts binned_counts(const MetricBins& bins) {
 
 KeyRange estimate_rank_keys(const MetricBins& bins, std::uint8_t need, double share) {
   if (!bins.built()) return {};
-  const auto in_bin = [&](std::size_t b) {
-    return (need & kIncluded) != 0 ? bins.included[b] : bins.included[b] + bins.excluded[b];
-  };
   std::int64_t m = 0;
-  for (std::size_t b = 0; b < kMetricBins; ++b) m += in_bin(b);
+  for (std::size_t b = 0; b < kMetricBins; ++b) m += in_bin(bins, b, need);
   if (m == 0) return {};
   // The sample's rank of a share p errs by sqrt(p (1 - p) / m) (at most 0.5 / sqrt(m)); a
   // share itself estimated from the sample (the switch-over's) errs as much again.
   const double md = static_cast<double>(m);
   const double d = 8.0 * std::sqrt(0.5 / md) + 2.0 / md;
-  const auto bin_of_rank = [&](double s) {
+  const auto bin_of_share = [&](double s) {
     const auto k = static_cast<std::int64_t>(std::clamp(std::floor(s * md), 0.0, md - 1.0));
-    std::int64_t before = 0;
-    std::size_t b = 0;
-    while (b + 1 < kMetricBins && before + in_bin(b) <= k) before += in_bin(b++);
-    return b;
+    return bin_of_rank(bins, need, k).first;
   };
   KeyRange r;
-  if (share - d > 0.0) r.lo = bins.scale.keys_of(bin_of_rank(share - d)).lo;
-  if (share + d < 1.0) r.hi = bins.scale.keys_of(bin_of_rank(share + d)).hi;
+  if (share - d > 0.0) r.lo = bins.scale.keys_of(bin_of_share(share - d)).lo;
+  if (share + d < 1.0) r.hi = bins.scale.keys_of(bin_of_share(share + d)).hi;
   return r;
 }
 
@@ -264,25 +278,20 @@ BinnedMetric::BinnedMetric(const RuleSetRows& rows, int threads)
     : rows_(rows), bins_(rows.bins), threads_(threads), slot_(kMetricBins, -1) {
   if (!bins_.built())
     throw std::logic_error("BinnedMetric: the rows were evaluated without metric bins");
+  counts_ = binned_counts(bins_);
   counts_.total = static_cast<std::int64_t>(rows.n_rows);
-  for (std::size_t b = 0; b < kMetricBins; ++b) {
-    counts_.included += bins_.included[b];
-    counts_.excluded += bins_.excluded[b];
-  }
-  counts_.valid = counts_.included + counts_.excluded;
   counts_.invalid = counts_.total - counts_.valid;
 }
 
 std::int64_t BinnedMetric::count_in(std::size_t b, std::uint8_t need) const {
-  return (need & kIncluded) != 0 ? bins_.included[b] : bins_.included[b] + bins_.excluded[b];
+  return in_bin(bins_, b, need);
 }
 
 BinnedMetric::Rank BinnedMetric::locate(std::uint8_t need, std::size_t k) const {
   Rank r;
-  std::int64_t before = 0;
   const auto rank = static_cast<std::int64_t>(k);
-  while (r.bin + 1 < kMetricBins && before + count_in(r.bin, need) <= rank)
-    before += count_in(r.bin++, need);
+  const auto [bin, before] = bin_of_rank(bins_, need, rank);
+  r.bin = bin;
   r.within = static_cast<std::size_t>(rank - before);
   r.next = r.bin + 1;
   while (r.next < kMetricBins && count_in(r.next, need) == 0) ++r.next;
