@@ -21,3 +21,13 @@ target_compile_definitions(physics_bench PRIVATE MOUNTSCREEN_SOURCE_DIR="${PROJE
 add_executable(evaluator_bench evaluator_bench.cpp)
 target_link_libraries(evaluator_bench PRIVATE
   mountscreen_expr mountscreen_screen mountscreen_grammar mountscreen_bench_common benchmark::benchmark mountscreen_options)
+
+# The in-process side of bench/screen_vs_duckdb.mjs: `screen RULES DATA` as a call in a
+# process that stays up, as DuckDB's queries run in its instance. Linked as `screen`
+# is (static, its heap on huge pages), so the two differ only in process start.
+add_executable(screen_server screen_server.cpp)
+target_link_libraries(screen_server PRIVATE
+  mountscreen_screen mountscreen_bench_common mountscreen_options mountscreen_memory)
+if(MOUNTSCREEN_STATIC_PROGRAM)
+  target_link_options(screen_server PRIVATE -static)
+endif()

@@ -4,7 +4,9 @@
 # build/bench-data/): `screen bench/rules/line_bench.req FILE` (the full report)
 # against DuckDB counting the same condition with the same threads. Best of REPEAT
 # (default 5) each; prints rows/s of both and the ratio ours/DuckDB (> 1: we are
-# faster). Then the evaluator alone (evaluator_bench, in-memory columns).
+# faster). Ours is timed twice: the whole process, and in process (bench/screen_server:
+# the same screen as a call in a process started once, as DuckDB's instance is). Then
+# the evaluator alone (evaluator_bench, in-memory columns).
 #   bench/screen_vs_duckdb.sh [ROWS]     (default 1000000)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -13,7 +15,7 @@ threads="$(nproc)"
 repeat="${REPEAT:-5}"
 bash scripts/install-npm.sh
 cmake --preset release >/dev/null
-cmake --build --preset release --target screen evaluator_bench >/dev/null
+cmake --build --preset release --target screen screen_server evaluator_bench >/dev/null
 mkdir -p build/bench-data
 file="build/bench-data/mc_${rows}.parquet"
 if [ ! -f "$file" ]; then
@@ -22,7 +24,7 @@ if [ ! -f "$file" ]; then
 fi
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg)"
 out=build/bench-data/screen_vs_duckdb.json
-node bench/screen_vs_duckdb.mjs build/release/bin/screen bench/rules/line_bench.req "$file" "$threads" "$repeat" > "$out"
+node bench/screen_vs_duckdb.mjs build/release/bin/screen bench/rules/line_bench.req "$file" "$threads" "$repeat" build/release/bin/screen_server > "$out"
 node -e '
 const r = JSON.parse(require("fs").readFileSync(process.argv[1], "utf8"));
 const best = (v) => Math.min(...v);
@@ -39,6 +41,8 @@ const d3 = best(r.duck_three_ms), dl = best(r.duck_limit_ms);
 console.log(`for scale: DuckDB count + sum(VDV) (the 3 columns screen decodes) ${d3.toFixed(1)} ms, ratio ${(d3 / o).toFixed(2)}; count + quantile_cont (the limit) ${dl.toFixed(1)} ms, ratio ${(dl / o).toFixed(2)}`);
 const floor = best(r.spawn_true_ms);
 console.log(`net of the launcher spawn floor (/bin/true: ${floor.toFixed(1)} ms): screen ${(o - floor).toFixed(1)} ms, ratio ${(d / (o - floor)).toFixed(2)}`);
+const ip = best(r.inproc_ms), ipm = median(r.inproc_ms);
+console.log(`in process (bench/screen_server: the same screen as a call, timed as the DuckDB queries are): ${ip.toFixed(1)} ms best, ${ipm.toFixed(1)} ms median; ratio ${(d / ip).toFixed(2)} (best), ${(dm / ipm).toFixed(2)} (medians); CPU ${best(r.inproc_cpu_ms).toFixed(0)} ms`);
 const oc = best(r.ours_cpu_ms), dc = best(r.duck_cpu_ms);
 console.log(`CPU time (user + sys, best): screen ${oc.toFixed(0)} ms, DuckDB ${dc.toFixed(0)} ms; ratio by CPU ${(dc / oc).toFixed(2)}`);
 console.log(`all runs (ms): ours ${r.ours_ms.map((x) => x.toFixed(0)).join(" ")}; DuckDB ${r.duck_ms.map((x) => x.toFixed(0)).join(" ")}; load average after ${r.loadavg.map((x) => x.toFixed(2)).join(" ")}`);
