@@ -14,6 +14,10 @@
 //                    the 95th percentile among the included ones; items = rows.
 //   BM_MetricBinCount  what evaluate() adds per row for the thresholds: counting the
 //                    rows per metric bin (screen::MetricBinCounter); items = rows.
+//   BM_MetricBinGather  the same counting while gathering the rows of the bins near
+//                    both thresholds (a plain `screen` does this on every batch but
+//                    the first): the bins of the valid rows ranked 47-53 % and 92-98 %,
+//                    about 12 % of the rows; items = rows.
 //   BM_BinnedThresholds  every threshold of the report from those bins
 //                    (screen::BinnedMetric): counts, the limit, the switch-over and
 //                    BT/AT-I/BT-E at both, one gathering pass; items = rows.
@@ -161,6 +165,40 @@ void BM_MetricBinCount(benchmark::State& state) {
                           static_cast<std::int64_t>(kRows));
 }
 
+void BM_MetricBinGather(benchmark::State& state) {
+  const screen::RuleSetRows rows = line_rows();
+  const screen::BinScale scale = vdv_scale(rows);
+  std::vector<double> valid;
+  for (std::size_t i = 0; i < kRows; ++i) {
+    if ((rows.flags[i] & screen::kValid) != 0) valid.push_back(rows.metric[i]);
+  }
+  std::sort(valid.begin(), valid.end());
+  const auto key_at = [&](double q) {
+    return screen::order_key(
+        valid[static_cast<std::size_t>(q * static_cast<double>(valid.size() - 1))]);
+  };
+  const std::vector<screen::KeyRange> ranges = {{key_at(0.47), key_at(0.53)},
+                                                {key_at(0.92), key_at(0.98)}};
+  const std::vector<screen::SlotSpan> spans =
+      screen::slot_spans(screen::bins_reached(scale, ranges));
+  screen::MetricBinCounter counter(scale);
+  screen::MetricBins bins;
+  screen::GatheredBins gathered;
+  std::size_t n_gathered = 0;
+  for (auto _ : state) {
+    counter.add(rows.metric.data(), rows.flags.data(), kRows, spans, &gathered);
+    state.PauseTiming();
+    counter.flush_into(bins);
+    n_gathered = gathered.values.size();
+    gathered.values.clear();
+    gathered.slots.clear();
+    state.ResumeTiming();
+  }
+  state.counters["gathered"] = static_cast<double>(n_gathered);
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()) *
+                          static_cast<std::int64_t>(kRows));
+}
+
 void BM_BinnedThresholds(benchmark::State& state) {
   screen::RuleSetRows rows = line_rows();
   screen::MetricBinCounter counter(vdv_scale(rows));
@@ -180,6 +218,7 @@ void BM_BinnedThresholds(benchmark::State& state) {
 
 BENCHMARK(BM_ProgramLine)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_MetricBinCount)->Unit(benchmark::kMillisecond)->MinTime(0.5);
+BENCHMARK(BM_MetricBinGather)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_BinnedThresholds)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_SwitchoverSelect)->Unit(benchmark::kMillisecond)->MinTime(0.5);
 BENCHMARK(BM_LimitSelect)->Unit(benchmark::kMillisecond)->MinTime(0.5);

@@ -61,23 +61,29 @@ MS_VECTOR_CLONES void hits_of(const std::uint32_t* slot, std::size_t m,
   }
 }
 
-// The rows of one block (their slots from bin_slots) that lie in `spans`. Few do (the
-// bins near a threshold): eight rows at a time are skipped when none of them does.
+// The rows of one block (their slots from bin_slots) that lie in `spans`. About one row
+// in twenty does (the bins near a threshold), scattered: a branch per row or per eight
+// rows mispredicted often enough to make this twice the cost of the counting, so every
+// row is copied and only the hits advance the output (no branch); a block without a
+// hit is skipped whole.
 void gather_block(const std::uint32_t* slot, const double* metric, std::size_t m,
                   std::span<const SlotSpan> spans, GatheredBins& out) {
   if (spans.empty()) return;
-  alignas(8) std::uint8_t hit[kSlotBlock] = {};
+  alignas(8) std::uint8_t hit[kSlotBlock];
   hits_of(slot, m, spans, hit);
-  for (std::size_t w = 0; w < m; w += 8) {
-    std::uint64_t word;
-    std::memcpy(&word, hit + w, 8);
-    if (word == 0) continue;
-    for (std::size_t i = w; i < std::min(m, w + 8); ++i) {
-      if (hit[i] == 0) continue;
-      out.values.push_back(metric[i]);
-      out.slots.push_back(slot[i]);
-    }
+  std::uint8_t any = 0;
+  for (std::size_t i = 0; i < m; ++i) any |= hit[i];
+  if (any == 0) return;
+  double values[kSlotBlock];
+  std::uint32_t slots[kSlotBlock];
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    values[n] = metric[i];
+    slots[n] = slot[i];
+    n += hit[i];
   }
+  out.values.insert(out.values.end(), values, values + n);
+  out.slots.insert(out.slots.end(), slots, slots + n);
 }
 
 }  // namespace
