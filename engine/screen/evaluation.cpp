@@ -256,9 +256,11 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
   // One pipeline on one pool: every thread takes the first piece of rows ready to
   // evaluate, else decodes the next column chunk in file order. A batch's storage (a
   // slot) is taken when its first chunk is handed out and given back when its last
-  // piece is evaluated; `threads + 1` slots keep every core busy while bounding memory
-  // to that many batches of the projected columns. No barrier between batches, so a
-  // core that finishes early always finds work.
+  // piece is evaluated; as many slots as threads (at least 2) keep every core busy while
+  // bounding memory to that many batches of the projected columns. (One more slot was
+  // no faster in process and slower as a fresh process: 2.7 MB more fresh memory for
+  // the benchmark's 3 columns, dear on virtual machines; docs/benchmarks.md.) No
+  // barrier between batches, so a core that finishes early always finds work.
   struct Slot {
     BatchView view;
     std::size_t batch = 0;
@@ -277,7 +279,7 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
       if (!skip[b][c]) chunks.push_back({b, c});
     }
   }
-  std::vector<Slot> slot_pool(std::min(n_batches, threads + 1));
+  std::vector<Slot> slot_pool(std::min(n_batches, std::max<std::size_t>(2, threads)));
   std::vector<std::size_t> free_slots;
   for (std::size_t i = slot_pool.size(); i-- > 0;) free_slots.push_back(i);
   std::vector<std::ptrdiff_t> slot_of(n_batches, -1);

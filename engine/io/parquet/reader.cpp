@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -366,8 +367,30 @@ std::vector<Leaf> leaves_of(const Footer& footer, const std::string& file) {
 // Scratch buffers reused from chunk to chunk and row group to row group: fresh
 // multi-megabyte buffers cost a page fault per 4 KiB on every use, which used to be
 // most of the time spent reading.
+// Bytes that are overwritten after every resize, so growing neither copies nor
+// zero-fills them; with an eighth of headroom, the column chunks of one file (a few
+// percent apart in size) share one allocation. A std::vector doubled (and copied) for
+// a chunk slightly larger than the first: 2.8 MB of fresh memory per worker instead
+// of 1, and on this project's virtual machines fresh memory is the dearest part of a
+// short run (docs/benchmarks.md).
+class ScratchBytes {
+ public:
+  std::uint8_t* get(std::size_t n) {
+    if (n > capacity_) {
+      capacity_ = n + n / 8;
+      bytes_ = std::make_unique_for_overwrite<std::uint8_t[]>(capacity_);
+    }
+    return bytes_.get();
+  }
+
+ private:
+  std::unique_ptr<std::uint8_t[]> bytes_;
+  std::size_t capacity_ = 0;
+};
+
 struct Workspace {
-  std::vector<std::uint8_t> chunk, scratch;
+  ScratchBytes chunk;
+  std::vector<std::uint8_t> scratch;
   std::vector<std::uint32_t> levels, idx;
   Decompressor decompressor;
 };
@@ -804,9 +827,9 @@ Column ChunkDecoder::decode(Column reuse) {
                      leaf_.descriptor.name, rows_, options_.max_chunk_bytes));
   }
   const auto chunk_len = static_cast<std::size_t>(meta_.total_compressed_size);
-  std::vector<std::uint8_t>& buf = ws_.chunk;
-  buf.resize(chunk_len);
-  src_.read(static_cast<std::uint64_t>(start), chunk_len, buf.data());
+  std::uint8_t* const bytes = ws_.chunk.get(chunk_len);
+  src_.read(static_cast<std::uint64_t>(start), chunk_len, bytes);
+  const std::span<const std::uint8_t> buf(bytes, chunk_len);
 
   std::visit(
       [&](auto& v) {
@@ -833,8 +856,7 @@ Column ChunkDecoder::decode(Column reuse) {
                        row_, rows_),
            "the file is truncated or corrupt");
     }
-    CompactReader hr(std::span<const std::uint8_t>(buf).subspan(pos), file, page_offset_,
-                     "page header");
+    CompactReader hr(buf.subspan(pos), file, page_offset_, "page header");
     const PageHeader ph = read_page_header(hr);
     pos += hr.position();
     if (ph.compressed_page_size < 0 ||
@@ -843,8 +865,7 @@ Column ChunkDecoder::decode(Column reuse) {
                 fmt::format("a page of {} bytes runs past the end of its column chunk",
                             ph.compressed_page_size));
     }
-    const auto body = std::span<const std::uint8_t>(buf).subspan(
-        pos, static_cast<std::size_t>(ph.compressed_page_size));
+    const auto body = buf.subspan(pos, static_cast<std::size_t>(ph.compressed_page_size));
     pos += static_cast<std::size_t>(ph.compressed_page_size);
     const auto page_type = static_cast<PageType>(ph.type);
     if (page_type == PageType::index_page) continue;
