@@ -364,9 +364,6 @@ std::vector<Leaf> leaves_of(const Footer& footer, const std::string& file) {
 
 // ---- column chunk decoding ----
 
-// Scratch buffers reused from chunk to chunk and row group to row group: fresh
-// multi-megabyte buffers cost a page fault per 4 KiB on every use, which used to be
-// most of the time spent reading.
 // Bytes that are overwritten after every resize, so growing neither copies nor
 // zero-fills them; with an eighth of headroom, the column chunks of one file (a few
 // percent apart in size) share one allocation. A std::vector doubled (and copied) for
@@ -377,8 +374,11 @@ class ScratchBytes {
  public:
   std::uint8_t* get(std::size_t n) {
     if (n > capacity_) {
-      capacity_ = n + n / 8;
-      bytes_ = std::make_unique_for_overwrite<std::uint8_t[]>(capacity_);
+      const std::size_t grown = n + n / 8;  // n is at most a file's size: no overflow
+      bytes_.reset();                       // the old bytes are not kept: free them first
+      capacity_ = 0;                        // and should the allocation fail, hold none
+      bytes_ = std::make_unique_for_overwrite<std::uint8_t[]>(grown);
+      capacity_ = grown;
     }
     return bytes_.get();
   }
@@ -388,6 +388,9 @@ class ScratchBytes {
   std::size_t capacity_ = 0;
 };
 
+// Scratch buffers reused from chunk to chunk and row group to row group: fresh
+// multi-megabyte buffers cost a page fault per 4 KiB on every use, which used to be
+// most of the time spent reading.
 struct Workspace {
   ScratchBytes chunk;
   std::vector<std::uint8_t> scratch;
