@@ -168,14 +168,10 @@ void BM_MetricBinCount(benchmark::State& state) {
 void BM_MetricBinGather(benchmark::State& state) {
   const screen::RuleSetRows rows = line_rows();
   const screen::BinScale scale = vdv_scale(rows);
-  std::vector<double> valid;
-  for (std::size_t i = 0; i < kRows; ++i) {
-    if ((rows.flags[i] & screen::kValid) != 0) valid.push_back(rows.metric[i]);
-  }
-  std::sort(valid.begin(), valid.end());
+  const auto n_valid = static_cast<double>(screen::count(rows).valid);
   const auto key_at = [&](double q) {
-    return screen::order_key(
-        valid[static_cast<std::size_t>(q * static_cast<double>(valid.size() - 1))]);
+    const auto k = static_cast<std::size_t>(q * (n_valid - 1.0));
+    return screen::order_key(screen::select_metric(rows, screen::kValid, k).first);
   };
   const std::vector<screen::KeyRange> ranges = {{key_at(0.47), key_at(0.53)},
                                                 {key_at(0.92), key_at(0.98)}};

@@ -1,7 +1,6 @@
 #include "engine/screen/metric_bins.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <optional>
 
 #include "engine/expr/vector_clones.hpp"
@@ -69,7 +68,7 @@ MS_VECTOR_CLONES void hits_of(const std::uint32_t* slot, std::size_t m,
 void gather_block(const std::uint32_t* slot, const double* metric, std::size_t m,
                   std::span<const SlotSpan> spans, GatheredBins& out) {
   if (spans.empty()) return;
-  alignas(8) std::uint8_t hit[kSlotBlock];
+  std::uint8_t hit[kSlotBlock];
   hits_of(slot, m, spans, hit);
   std::uint8_t any = 0;
   for (std::size_t i = 0; i < m; ++i) any |= hit[i];

@@ -364,35 +364,14 @@ std::vector<Leaf> leaves_of(const Footer& footer, const std::string& file) {
 
 // ---- column chunk decoding ----
 
-// Bytes that are overwritten after every resize, so growing neither copies nor
-// zero-fills them; with an eighth of headroom, the column chunks of one file (a few
-// percent apart in size) share one allocation. A std::vector doubled (and copied) for
-// a chunk slightly larger than the first: 2.8 MB of fresh memory per worker instead
-// of 1, and on this project's virtual machines fresh memory is the dearest part of a
-// short run (docs/benchmarks.md).
-class ScratchBytes {
- public:
-  std::uint8_t* get(std::size_t n) {
-    if (n > capacity_) {
-      const std::size_t grown = n + n / 8;  // n is at most a file's size: no overflow
-      bytes_.reset();                       // the old bytes are not kept: free them first
-      capacity_ = 0;                        // and should the allocation fail, hold none
-      bytes_ = std::make_unique_for_overwrite<std::uint8_t[]>(grown);
-      capacity_ = grown;
-    }
-    return bytes_.get();
-  }
-
- private:
-  std::unique_ptr<std::uint8_t[]> bytes_;
-  std::size_t capacity_ = 0;
-};
-
 // Scratch buffers reused from chunk to chunk and row group to row group: fresh
 // multi-megabyte buffers cost a page fault per 4 KiB on every use, which used to be
 // most of the time spent reading.
 struct Workspace {
-  ScratchBytes chunk;
+  // Grown with an eighth of headroom: the column chunks of one file, a few percent
+  // apart in size, share one allocation (a std::vector doubled, and copied, for a
+  // chunk slightly larger than the first: 2.8 MB of fresh memory per worker, not 1).
+  detail::OverwrittenBuffer<std::uint8_t> chunk;
   std::vector<std::uint8_t> scratch;
   std::vector<std::uint32_t> levels, idx;
   Decompressor decompressor;
@@ -830,7 +809,7 @@ Column ChunkDecoder::decode(Column reuse) {
                      leaf_.descriptor.name, rows_, options_.max_chunk_bytes));
   }
   const auto chunk_len = static_cast<std::size_t>(meta_.total_compressed_size);
-  std::uint8_t* const bytes = ws_.chunk.get(chunk_len);
+  std::uint8_t* const bytes = ws_.chunk.get(chunk_len, chunk_len / 8);
   src_.read(static_cast<std::uint64_t>(start), chunk_len, bytes);
   const std::span<const std::uint8_t> buf(bytes, chunk_len);
 
@@ -1131,12 +1110,9 @@ void ParquetReader::read_chunk(std::size_t group, std::size_t column, Column& ou
 }
 
 std::uint8_t* DoubleChunk::allocate(std::size_t rows) {
-  if (rows > capacity_) {
-    buffer_ = std::make_unique_for_overwrite<double[]>(kHeadroom + rows);
-    capacity_ = rows;
-  }
+  double* const storage = buffer_.get(kHeadroom + rows);
   rows_ = rows;
-  return reinterpret_cast<std::uint8_t*>(buffer_.get() + kHeadroom);
+  return reinterpret_cast<std::uint8_t*>(storage + kHeadroom);
 }
 
 void ParquetReader::read_double_chunk(std::size_t group, std::size_t column, DoubleChunk& out,

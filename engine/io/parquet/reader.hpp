@@ -67,6 +67,34 @@ struct KeyValueEntry {
   std::optional<std::string> value;
 };
 
+namespace detail {
+
+// Storage for values that are all overwritten after every growth, so growing neither
+// copies nor zero-fills them (fresh memory is the dearest part of a short run on this
+// project's virtual machines: docs/benchmarks.md). Shared by the reader's buffers.
+template <class T>
+class OverwrittenBuffer {
+ public:
+  OverwrittenBuffer() = default;
+  explicit OverwrittenBuffer(std::size_t n) { get(n); }
+  // Room for at least n values (n + slack when it grows); the old values are lost. On
+  // a failed allocation the buffer is as it was.
+  T* get(std::size_t n, std::size_t slack = 0) {
+    if (n > capacity_) {
+      data_ = std::make_unique_for_overwrite<T[]>(n + slack);
+      capacity_ = n + slack;
+    }
+    return data_.get();
+  }
+  [[nodiscard]] T* data() const { return data_.get(); }
+
+ private:
+  std::unique_ptr<T[]> data_;
+  std::size_t capacity_ = 0;
+};
+
+}  // namespace detail
+
 // A DOUBLE column chunk as a scan reads it: `size()` values (NaN in NULL rows) and
 // their validity (empty: no NULL), decoded into storage with room before the values,
 // so that compressed PLAIN pages decompress straight to their rows instead of into a
@@ -75,7 +103,7 @@ struct KeyValueEntry {
 // pointers stay valid until it is read into again.
 class DoubleChunk {
  public:
-  [[nodiscard]] const double* values() const { return buffer_.get() + kHeadroom; }
+  [[nodiscard]] const double* values() const { return buffer_.data() + kHeadroom; }
   [[nodiscard]] const std::vector<std::uint8_t>& validity() const { return validity_; }
   [[nodiscard]] std::size_t size() const { return rows_; }
 
@@ -83,8 +111,8 @@ class DoubleChunk {
   friend class ParquetReader;
   static constexpr std::size_t kHeadroom = 8;  // doubles: 64 bytes before the values
   std::uint8_t* allocate(std::size_t rows);
-  std::unique_ptr<double[]> buffer_ = std::make_unique_for_overwrite<double[]>(kHeadroom);
-  std::size_t capacity_ = 0, rows_ = 0;  // values, not counting the headroom
+  detail::OverwrittenBuffer<double> buffer_{kHeadroom};
+  std::size_t rows_ = 0;  // values, not counting the headroom
   std::vector<std::uint8_t> validity_;
 };
 
