@@ -179,7 +179,7 @@ void BM_MetricBinGather(benchmark::State& state) {
       screen::slot_spans(screen::bins_reached(scale, ranges));
   screen::MetricBinCounter counter(scale);
   screen::MetricBins bins;
-  screen::GatheredBins gathered;
+  screen::GatheredRows gathered;
   std::size_t n_gathered = 0;
   for (auto _ : state) {
     counter.add(rows.metric.data(), rows.flags.data(), kRows, spans, &gathered);

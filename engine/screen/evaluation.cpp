@@ -37,7 +37,7 @@ struct Worker {
   std::size_t rows_binned = 0;                          // since the bins were last flushed
   // Without kept rows: one program batch's flags, and the gathered rows.
   RowVector<std::uint8_t> flags;
-  std::vector<GatheredBins> gathered;  // per rule set
+  std::vector<GatheredRows> gathered;  // per rule set
 };
 
 // A worker's 32-bit bin counts are added into the totals before they could overflow.
@@ -381,6 +381,19 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
       gather_rows(w.bins[r].scale(), view.values[metric_col[r]], first_flags[r].data(), first_rows,
                   spans[r], w.gathered[r]);
       first_flags[r] = {};
+      // Room, in every worker, for its share of the rows the first batch suggests the
+      // scan will gather (a quarter more): their vectors then grow rarely, if ever, and
+      // growing copies into fresh memory.
+      if (first_rows == 0) continue;
+      const double share = static_cast<double>(w.gathered[r].values.size()) /
+                           static_cast<double>(first_rows) * static_cast<double>(n - first_rows) /
+                           static_cast<double>(workers.size());
+      const auto room = static_cast<std::size_t>(1.25 * share);
+      for (Worker& other : workers) {
+        GatheredRows& g = other.gathered[r];
+        g.values.reserve(g.values.size() + room);
+        g.slots.reserve(g.slots.size() + room);
+      }
     }
   };
   // With the lock held (taken by `lock`): runs the choice when it is due, then lets the
@@ -534,15 +547,12 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
     for (std::size_t r = 0; r < w.bins.size(); ++r) w.bins[r].flush_into(out[r].bins);
   }
   if (!options.keep_rows) {
-    // The gathered rows in worker order: the order inside a bin changes no result.
+    // The gathered rows, a part per worker.
     for (std::size_t r = 0; r < rule_sets.size(); ++r) {
       GatheredBins& g = out[r].gathered;
       g.taken = std::move(taken[r]);
       if (g.taken.empty()) g.taken.assign(kMetricBins + 1, 0);  // no batch: nothing to gather
-      for (const Worker& w : workers) {
-        g.values.insert(g.values.end(), w.gathered[r].values.begin(), w.gathered[r].values.end());
-        g.slots.insert(g.slots.end(), w.gathered[r].slots.begin(), w.gathered[r].slots.end());
-      }
+      for (Worker& w : workers) g.parts.push_back(std::move(w.gathered[r]));
     }
   }
   if (options.metric_bins && n_batches == 0) {

@@ -66,7 +66,7 @@ MS_VECTOR_CLONES void hits_of(const std::uint32_t* slot, std::size_t m,
 // row is copied and only the hits advance the output (no branch); a block without a
 // hit is skipped whole.
 void gather_block(const std::uint32_t* slot, const double* metric, std::size_t m,
-                  std::span<const SlotSpan> spans, GatheredBins& out) {
+                  std::span<const SlotSpan> spans, GatheredRows& out) {
   if (spans.empty()) return;
   std::uint8_t hit[kSlotBlock];
   hits_of(slot, m, spans, hit);
@@ -112,7 +112,7 @@ MS_VECTOR_CLONES void bin_slots(const BinScale& scale, const double* x, const st
 }
 
 void MetricBinCounter::add(const double* metric, const std::uint8_t* flags, std::size_t n,
-                           std::span<const SlotSpan> spans, GatheredBins* out) {
+                           std::span<const SlotSpan> spans, GatheredRows* out) {
   std::uint32_t* c = counts_.data();
   std::uint32_t slot[kSlotBlock];
   for (std::size_t start = 0; start < n; start += kSlotBlock) {
@@ -124,7 +124,7 @@ void MetricBinCounter::add(const double* metric, const std::uint8_t* flags, std:
 }
 
 void gather_rows(const BinScale& scale, const double* metric, const std::uint8_t* flags,
-                 std::size_t n, std::span<const SlotSpan> spans, GatheredBins& out) {
+                 std::size_t n, std::span<const SlotSpan> spans, GatheredRows& out) {
   std::uint32_t slot[kSlotBlock];
   for (std::size_t start = 0; start < n; start += kSlotBlock) {
     const std::size_t m = std::min(kSlotBlock, n - start);

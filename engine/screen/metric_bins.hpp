@@ -65,14 +65,26 @@ struct MetricBins {
   [[nodiscard]] bool built() const { return !included.empty(); }
 };
 
-// The valid rows of chosen bins, kept by a scan that keeps no per-row metric (see
-// EvaluateOptions::keep_rows): every such row's value and slot (2 * bin + included).
-struct GatheredBins {
-  std::vector<std::uint8_t> taken;  // per bin (kMetricBins): 1 when its rows are all here
+// Rows of chosen bins, as one thread gathered them: each row's value and slot
+// (2 * bin + included).
+struct GatheredRows {
   std::vector<double> values;
   std::vector<std::uint32_t> slots;
+};
+
+// The valid rows of chosen bins, kept by a scan that keeps no per-row metric (see
+// EvaluateOptions::keep_rows), in the parts its threads gathered (not merged: the
+// order inside a bin changes no result, and a merged copy would be fresh memory).
+struct GatheredBins {
+  std::vector<std::uint8_t> taken;  // per bin (kMetricBins): 1 when its rows are all here
+  std::vector<GatheredRows> parts;
 
   [[nodiscard]] bool has(std::size_t bin) const { return !taken.empty() && taken[bin] != 0; }
+  [[nodiscard]] std::size_t size() const {
+    std::size_t n = 0;
+    for (const GatheredRows& p : parts) n += p.values.size();
+    return n;
+  }
 };
 
 // Per bin, whether any of `ranges` (read in `scale`) reaches it; kMetricBins + 1 entries,
@@ -96,7 +108,7 @@ std::vector<SlotSpan> slot_spans(const std::vector<std::uint8_t>& taken);
 
 // Appends to `out` the valid rows of `n` whose bins lie in `spans`.
 void gather_rows(const BinScale& scale, const double* metric, const std::uint8_t* flags,
-                 std::size_t n, std::span<const SlotSpan> spans, GatheredBins& out);
+                 std::size_t n, std::span<const SlotSpan> spans, GatheredRows& out);
 
 // A worker's counts while it evaluates: 32-bit, interleaved [2 * bin + included], one
 // more slot for the invalid rows (so the loop has no branch); added into MetricBins
@@ -107,7 +119,7 @@ class MetricBinCounter {
   // `metric` per row (any value where the row is invalid), `flags` kValid | kIncluded.
   // With `spans`, the valid rows of their bins are also appended to `out`.
   void add(const double* metric, const std::uint8_t* flags, std::size_t n,
-           std::span<const SlotSpan> spans = {}, GatheredBins* out = nullptr);
+           std::span<const SlotSpan> spans = {}, GatheredRows* out = nullptr);
   [[nodiscard]] const BinScale& scale() const { return scale_; }
   // Adds the counts into `out` (sized on first use) and clears them.
   void flush_into(MetricBins& out);

@@ -356,13 +356,14 @@ void BinnedMetric::open(std::size_t bin) {
         throw GatherMiss(fmt::format("metric bin {} was not gathered during the scan", b));
       }
     }
-    const GatheredBins& g = rows_.gathered;
-    for (std::size_t i = 0; i < g.values.size(); ++i) {
-      const std::size_t b = g.slots[i] >> 1;
-      if (take[b] == 0) continue;
-      Opened& o = opened_[static_cast<std::size_t>(slot_[b])];
-      o.values.push_back(g.values[i]);
-      o.included.push_back(static_cast<std::uint8_t>(g.slots[i] & 1U));
+    for (const GatheredRows& g : rows_.gathered.parts) {
+      for (std::size_t i = 0; i < g.values.size(); ++i) {
+        const std::size_t b = g.slots[i] >> 1;
+        if (take[b] == 0) continue;
+        Opened& o = opened_[static_cast<std::size_t>(slot_[b])];
+        o.values.push_back(g.values[i]);
+        o.included.push_back(static_cast<std::uint8_t>(g.slots[i] & 1U));
+      }
     }
     return;
   }

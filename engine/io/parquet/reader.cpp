@@ -373,6 +373,8 @@ struct Workspace {
   // chunk slightly larger than the first: 2.8 MB of fresh memory per worker, not 1).
   detail::OverwrittenBuffer<std::uint8_t> chunk;
   std::vector<std::uint8_t> scratch;
+  std::vector<std::uint8_t>
+      level_copy;  // a V2 page's levels, before its values decompress in place
   std::vector<std::uint32_t> levels, idx;
   Decompressor decompressor;
 };
@@ -390,10 +392,13 @@ class ChunkDecoder {
 
   // Decodes the chunk into `reuse`, whose vectors' capacity is kept.
   Column decode(Column reuse = {});
-  // DOUBLE values go to `allocate(rows)` (called once the row count is checked)
-  // instead of the Column's vector, with `headroom` writable bytes before it: for
-  // read_double_chunk. The returned Column then carries only the validity.
-  void decode_into(std::function<std::uint8_t*(std::size_t rows)> allocate, std::size_t headroom) {
+  // DOUBLE values go to `allocate(rows, tail)` (called once the row count is checked)
+  // instead of the Column's vector, with `headroom` writable bytes before it and `tail`
+  // after its `rows` values: for read_double_chunk. The returned Column then carries
+  // only the validity. A zstd chunk is read into the end of that storage and its pages
+  // decompressed in place (see decode()).
+  void decode_into(std::function<std::uint8_t*(std::size_t rows, std::size_t tail)> allocate,
+                   std::size_t headroom) {
     allocate_ = std::move(allocate);
     headroom_ = headroom;
   }
@@ -435,9 +440,16 @@ class ChunkDecoder {
   bool have_dict_ = false;
   ColumnValues dict_;
   Workspace& ws_;
-  std::function<std::uint8_t*(std::size_t)> allocate_;  // see decode_into
+  // Whether the next `n` values written (from row_ on) end at or before `limit`, which
+  // lies in the values' storage.
+  [[nodiscard]] bool values_end_before(std::size_t n, const std::uint8_t* limit) const {
+    return n <= rows_ - row_ && direct_ + (row_ + n) * sizeof(double) <= limit;
+  }
+
+  std::function<std::uint8_t*(std::size_t, std::size_t)> allocate_;  // see decode_into
   std::uint8_t* direct_ = nullptr;
   std::size_t headroom_ = 0;
+  bool in_place_ = false;  // the chunk's bytes lie at the end of the values' storage
 };
 
 void ChunkDecoder::indices(std::span<const std::uint8_t> data, std::size_t n,
@@ -714,8 +726,20 @@ bool ChunkDecoder::direct_page(std::span<const std::uint8_t> in, std::size_t out
   if (prefix > kMaxPrefix || prefix > room) return false;
   std::uint8_t saved[kMaxPrefix], head[kMaxPrefix];
   std::memcpy(saved, dst - prefix, prefix);
+  if (in_place_ && !levels.empty()) {
+    // A V2 page's levels precede its values in the chunk, where the values are about
+    // to be written.
+    ws_.level_copy.assign(levels.begin(), levels.end());
+    levels = ws_.level_copy;
+  }
   try {
-    ws_.decompressor.run(meta_.codec, in, std::span<std::uint8_t>(dst - prefix, out_size));
+    if (in_place_) {
+      // False: too little room past this page for its margin; the caller moves the
+      // rest of the chunk out and asks again.
+      if (!ws_.decompressor.run_in_place(meta_.codec, in, dst - prefix, out_size)) return false;
+    } else {
+      ws_.decompressor.run(meta_.codec, in, std::span<std::uint8_t>(dst - prefix, out_size));
+    }
   } catch (const CodecError& e) {
     std::memcpy(dst - prefix, saved, prefix);
     page_fail("parquet-bad-compressed-data", e.what());
@@ -809,10 +833,24 @@ Column ChunkDecoder::decode(Column reuse) {
                      leaf_.descriptor.name, rows_, options_.max_chunk_bytes));
   }
   const auto chunk_len = static_cast<std::size_t>(meta_.total_compressed_size);
-  std::uint8_t* const bytes = ws_.chunk.get(chunk_len, chunk_len / 8);
-  src_.read(static_cast<std::uint64_t>(start), chunk_len, bytes);
-  const std::span<const std::uint8_t> buf(bytes, chunk_len);
-
+  // A zstd chunk of DOUBLE values is read into the end of the values' own storage, with
+  // room past the values for the frames' margin, and its pages decompress in place:
+  // no second megabyte-sized buffer per column chunk, fresh memory being the dearest
+  // part of a short scan on this project's virtual machines (docs/benchmarks.md). The
+  // pages are written left to right and each one's compressed bytes lie at or right of
+  // where zstd's in-place mode needs them; a page that would write over bytes still to
+  // be read first moves the rest of the chunk to the workspace's buffer. The margin
+  // (about one 128 KiB zstd block) stays with each decoded chunk a scan holds, while the
+  // buffer it spares is one per worker: only a chunk four margins long is read in place.
+  std::size_t tail = 0;
+  if (allocate_ && std::holds_alternative<std::vector<double>>(column_.values)) {
+    const std::size_t values_bytes = rows_ * sizeof(double);
+    const std::size_t margin = in_place_margin(meta_.codec, values_bytes);
+    if (margin > 0 && chunk_len / 4 >= margin) {
+      tail = margin + 16 + (chunk_len > values_bytes ? chunk_len - values_bytes : 0);
+      tail = (tail + sizeof(double) - 1) / sizeof(double) * sizeof(double);
+    }
+  }
   std::visit(
       [&](auto& v) {
         using V = std::decay_t<decltype(v)>;
@@ -821,12 +859,24 @@ Column ChunkDecoder::decode(Column reuse) {
         } else if (!allocate_) {
           v.resize(rows_);
         } else if constexpr (std::is_same_v<V, std::vector<double>>) {
-          direct_ = allocate_(rows_);
+          direct_ = allocate_(rows_, tail);
         } else {
           throw std::logic_error("ChunkDecoder::decode_into: only for DOUBLE columns");
         }
       },
       column_.values);
+  in_place_ = tail > 0;
+  std::uint8_t* const bytes = in_place_ ? direct_ + rows_ * sizeof(double) + tail - chunk_len
+                                        : ws_.chunk.get(chunk_len, chunk_len / 8);
+  src_.read(static_cast<std::uint64_t>(start), chunk_len, bytes);
+  std::span<const std::uint8_t> buf(bytes, chunk_len);
+  // The bytes from `from` on to the workspace's buffer, at the same offsets.
+  const auto move_out = [&](std::size_t from) {
+    std::uint8_t* const moved = ws_.chunk.get(chunk_len, chunk_len / 8);
+    std::memcpy(moved + from, buf.data() + from, chunk_len - from);
+    buf = std::span<const std::uint8_t>(moved, chunk_len);
+    in_place_ = false;
+  };
 
   std::size_t pos = 0;
   std::uint64_t string_bytes = 0;
@@ -838,6 +888,7 @@ Column ChunkDecoder::decode(Column reuse) {
                        row_, rows_),
            "the file is truncated or corrupt");
     }
+    const std::size_t header_pos = pos;
     CompactReader hr(buf.subspan(pos), file, page_offset_, "page header");
     const PageHeader ph = read_page_header(hr);
     pos += hr.position();
@@ -847,8 +898,15 @@ Column ChunkDecoder::decode(Column reuse) {
                 fmt::format("a page of {} bytes runs past the end of its column chunk",
                             ph.compressed_page_size));
     }
-    const auto body = buf.subspan(pos, static_cast<std::size_t>(ph.compressed_page_size));
+    const std::size_t body_pos = pos;
+    auto body = buf.subspan(pos, static_cast<std::size_t>(ph.compressed_page_size));
     pos += static_cast<std::size_t>(ph.compressed_page_size);
+    // In place, before a page whose writes could reach bytes still to be read.
+    const auto move_out_unless = [&](bool safe) {
+      if (!in_place_ || safe) return;
+      move_out(header_pos);
+      body = buf.subspan(body_pos, body.size());
+    };
     const auto page_type = static_cast<PageType>(ph.type);
     if (page_type == PageType::index_page) continue;
     if (page_type != PageType::data_page && page_type != PageType::data_page_v2 &&
@@ -891,7 +949,13 @@ Column ChunkDecoder::decode(Column reuse) {
                                 encoding_name(ph.data->definition_level_encoding)));
         }
         const auto n = static_cast<std::size_t>(ph.data->num_values);
-        if (!direct_page(body, usize, n, ph.data->encoding, true, {})) {
+        bool done = direct_page(body, usize, n, ph.data->encoding, true, {});
+        if (!done && in_place_) {
+          // Decompressed to the scratch first, the values may reach its body's end.
+          move_out_unless(values_end_before(n, body.data() + body.size()));
+          done = direct_page(body, usize, n, ph.data->encoding, true, {});
+        }
+        if (!done) {
           const auto data = decompress_to(body, usize);
           data_page(data, data, true, n, ph.data->encoding);
         }
@@ -910,14 +974,26 @@ Column ChunkDecoder::decode(Column reuse) {
         if (h.repetition_levels_byte_length > 0) {
           page_fail("parquet-unsupported-column", "repetition levels in a flat column");
         }
-        const auto levels = body.subspan(static_cast<std::size_t>(h.repetition_levels_byte_length),
-                                         static_cast<std::size_t>(h.definition_levels_byte_length));
-        std::span<const std::uint8_t> values = body.subspan(lv);
         const auto n = static_cast<std::size_t>(h.num_values);
-        if (h.is_compressed && meta_.codec != 0) {
-          if (direct_page(values, usize - lv, n, h.encoding, false, levels)) continue;
-          values = decompress_to(values, usize - lv);
+        const bool compressed = h.is_compressed && meta_.codec != 0;
+        const auto levels_of = [&] {
+          return body.subspan(static_cast<std::size_t>(h.repetition_levels_byte_length),
+                              static_cast<std::size_t>(h.definition_levels_byte_length));
+        };
+        if (compressed &&
+            direct_page(body.subspan(lv), usize - lv, n, h.encoding, false, levels_of())) {
+          continue;
         }
+        // Values read from the page itself must not be written over; decompressed to
+        // the scratch first, they may reach its body's end.
+        move_out_unless(values_end_before(n, compressed ? body.data() + body.size() : body.data()));
+        if (compressed &&
+            direct_page(body.subspan(lv), usize - lv, n, h.encoding, false, levels_of())) {
+          continue;
+        }
+        const auto levels = levels_of();
+        std::span<const std::uint8_t> values = body.subspan(lv);
+        if (compressed) values = decompress_to(values, usize - lv);
         data_page(values, levels, false, n, h.encoding);
       }
     } catch (const DecodeError& e) {
@@ -1109,8 +1185,9 @@ void ParquetReader::read_chunk(std::size_t group, std::size_t column, Column& ou
   out = dec.decode(std::move(out));  // validity empty unless it holds a NULL
 }
 
-std::uint8_t* DoubleChunk::allocate(std::size_t rows) {
-  double* const storage = buffer_.get(kHeadroom + rows);
+std::uint8_t* DoubleChunk::allocate(std::size_t rows, std::size_t tail_bytes) {
+  double* const storage =
+      buffer_.get(kHeadroom + rows + (tail_bytes + sizeof(double) - 1) / sizeof(double));
   rows_ = rows;
   return reinterpret_cast<std::uint8_t*>(storage + kHeadroom);
 }
@@ -1123,7 +1200,7 @@ void ParquetReader::read_double_chunk(std::size_t group, std::size_t column, Dou
   }
   ChunkDecoder dec = impl_->decoder(group, leaf, worker, "read_double_chunk");
   out.rows_ = 0;
-  dec.decode_into([&out](std::size_t rows) { return out.allocate(rows); },
+  dec.decode_into([&out](std::size_t rows, std::size_t tail) { return out.allocate(rows, tail); },
                   DoubleChunk::kHeadroom * sizeof(double));
   Column validity;
   validity.validity = std::move(out.validity_);

@@ -110,7 +110,8 @@ class DoubleChunk {
  private:
   friend class ParquetReader;
   static constexpr std::size_t kHeadroom = 8;  // doubles: 64 bytes before the values
-  std::uint8_t* allocate(std::size_t rows);
+  // Room for `rows` values and `tail_bytes` after them (the in-place chunk bytes).
+  std::uint8_t* allocate(std::size_t rows, std::size_t tail_bytes);
   detail::OverwrittenBuffer<double> buffer_{kHeadroom};
   std::size_t rows_ = 0;  // values, not counting the headroom
   std::vector<std::uint8_t> validity_;

@@ -271,7 +271,8 @@ TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
           if ((want[r].flags[i] & kValid) != 0) v.push_back(want[r].metric[i]);
         }
         std::sort(v.begin(), v.end());
-        chosen[r] = {{order_key(v[300]), order_key(v[600])}, {order_key(v[900]), order_key(v[900])}};
+        chosen[r] = {{order_key(v[300]), order_key(v[600])},
+                     {order_key(v[900]), order_key(v[900])}};
       }
       return chosen;
     };
@@ -294,8 +295,10 @@ TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
         expect.emplace_back(want[r].metric[i], static_cast<std::uint32_t>(
                                                    2 * b + ((want[r].flags[i] & kIncluded) >> 1)));
       }
-      for (std::size_t i = 0; i < got[r].gathered.values.size(); ++i)
-        have.emplace_back(got[r].gathered.values[i], got[r].gathered.slots[i]);
+      for (const GatheredRows& part : got[r].gathered.parts) {
+        for (std::size_t i = 0; i < part.values.size(); ++i)
+          have.emplace_back(part.values[i], part.slots[i]);
+      }
       std::sort(expect.begin(), expect.end());
       std::sort(have.begin(), have.end());
       EXPECT_EQ(have, expect) << where;

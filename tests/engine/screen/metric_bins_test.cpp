@@ -136,7 +136,7 @@ TEST(GatherRows, KeepsTheValidRowsOfTheReachedBinsAndNothingElse) {
       want.emplace_back(v, static_cast<std::uint32_t>(2 * s.bin(v) + (i % 2)));
     }
   }
-  GatheredBins g;
+  GatheredRows g;
   gather_rows(s, m.data(), f.data(), m.size(), slot_spans(taken), g);
   ASSERT_EQ(g.values.size(), g.slots.size());
   std::vector<std::pair<double, std::uint32_t>> got;
@@ -146,7 +146,7 @@ TEST(GatherRows, KeepsTheValidRowsOfTheReachedBinsAndNothingElse) {
   // Counting while gathering gives the same rows and the plain counts.
   MetricBinCounter plain(s), gathering(s);
   plain.add(m.data(), f.data(), m.size());
-  GatheredBins g2;
+  GatheredRows g2;
   gathering.add(m.data(), f.data(), m.size(), slot_spans(taken), &g2);
   MetricBins a, b;
   plain.flush_into(a);

@@ -160,7 +160,7 @@ TEST(BinnedMetric, EqualsTheSortedOrderStatisticsAndDirectCountsForAnyScale) {
       g.gathered.taken.assign(kMetricBins + 1, 1);
       g.gathered.taken[kMetricBins] = 0;
       gather_rows(scale, r.metric.data(), r.flags.data(), n, slot_spans(g.gathered.taken),
-                  g.gathered);
+                  g.gathered.parts.emplace_back());
       for (const RuleSetRows* source : {&r, &g}) {
         const std::string where = "trial " + std::to_string(trial) + " shift " +
                                   std::to_string(scale.shift) +

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <cstring>
 #include <random>
 
 namespace mountscreen::io::parquet {
@@ -68,6 +69,75 @@ TEST(Codec, WrongSizesAndGarbageFail) {
   EXPECT_THROW(decompress(static_cast<int>(Codec::lzo), u8(junk), out), CodecError);
   EXPECT_FALSE(codec_supported(static_cast<int>(Codec::lzo)));
   EXPECT_EQ(max_expansion(static_cast<int>(Codec::uncompressed), 10), 10u);
+}
+
+TEST(Codec, ZstdInPlace) {
+  // Half compressible, half random: both literal and raw blocks, several frames' worth
+  // of 128 KiB blocks.
+  std::string in = sample();
+  std::mt19937_64 rng(7);
+  while (in.size() < 700000) in += static_cast<char>(in.size() % 3 == 0 ? rng() : 'x');
+  std::string packed;
+  compress(Codec::zstd, u8(in), packed, 3);
+  const std::size_t room = in_place_margin(static_cast<int>(Codec::zstd), in.size());
+  ASSERT_GT(room, std::size_t{128} << 10);
+  EXPECT_EQ(in_place_margin(static_cast<int>(Codec::snappy), in.size()), 0u);
+  Decompressor d;
+  // The compressed bytes at the end of a buffer with the bound's room: the output
+  // lands at its start, over them.
+  std::vector<std::uint8_t> buf(in.size() + room);
+  std::memcpy(buf.data() + buf.size() - packed.size(), packed.data(), packed.size());
+  const std::span<const std::uint8_t> at_end(buf.data() + buf.size() - packed.size(),
+                                             packed.size());
+  ASSERT_TRUE(d.run_in_place(static_cast<int>(Codec::zstd), at_end, buf.data(), in.size()));
+  EXPECT_EQ(std::string(buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(in.size())), in);
+  // Too little room (the compressed bytes end right after the output): refused,
+  // nothing written.
+  std::vector<std::uint8_t> tight(std::max(in.size(), packed.size()) + 16);
+  std::memcpy(tight.data() + tight.size() - packed.size(), packed.data(), packed.size());
+  const std::vector<std::uint8_t> before = tight;
+  const std::span<const std::uint8_t> tight_end(tight.data() + tight.size() - packed.size(),
+                                                packed.size());
+  EXPECT_FALSE(d.run_in_place(static_cast<int>(Codec::zstd), tight_end, tight.data(), in.size()));
+  EXPECT_EQ(tight, before);
+  // Other codecs never decompress in place.
+  std::string snappy;
+  compress(Codec::snappy, u8(in), snappy, 0);
+  std::vector<std::uint8_t> sbuf(in.size() + room + snappy.size());
+  std::memcpy(sbuf.data() + sbuf.size() - snappy.size(), snappy.data(), snappy.size());
+  EXPECT_FALSE(d.run_in_place(
+      static_cast<int>(Codec::snappy),
+      std::span<const std::uint8_t>(sbuf.data() + sbuf.size() - snappy.size(), snappy.size()),
+      sbuf.data(), in.size()));
+  // Corrupt frames in place: an error, as out of place.
+  std::string bad = packed;
+  bad[bad.size() / 2] = static_cast<char>(bad[bad.size() / 2] ^ 0x55);
+  bad[bad.size() / 3] = static_cast<char>(bad[bad.size() / 3] ^ 0x55);
+  std::vector<std::uint8_t> bbuf(in.size() + room);
+  std::memcpy(bbuf.data() + bbuf.size() - bad.size(), bad.data(), bad.size());
+  const std::span<const std::uint8_t> bad_end(bbuf.data() + bbuf.size() - bad.size(), bad.size());
+  std::vector<std::uint8_t> out(in.size());
+  bool out_of_place_fails = false;
+  try {
+    d.run(static_cast<int>(Codec::zstd), u8(bad), out);
+  } catch (const CodecError&) {
+    out_of_place_fails = true;
+  }
+  // In place gives what out of place gives: the same error, or the same bytes (a
+  // flipped byte inside a raw block only changes the output); or it refuses (frames
+  // whose block headers do not add up).
+  bool refused = false, failed = false;
+  try {
+    refused = !d.run_in_place(static_cast<int>(Codec::zstd), bad_end, bbuf.data(), in.size());
+  } catch (const CodecError&) {
+    failed = true;
+  }
+  if (out_of_place_fails) {
+    EXPECT_TRUE(refused || failed);
+  } else if (!refused) {
+    EXPECT_FALSE(failed);
+    EXPECT_TRUE(std::equal(out.begin(), out.end(), bbuf.begin()));
+  }
 }
 
 }  // namespace

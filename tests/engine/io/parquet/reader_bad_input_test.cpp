@@ -300,6 +300,110 @@ TEST(DirectPages, V2AndRequiredPages) {
   expect_same_doubles(got1.chunk, want, "required chunk");
 }
 
+// ---- zstd chunks read into the end of their values' storage, decompressed in place ----
+// (ChunkDecoder::decode: chunks of at least four in-place margins, about 525 kB; a page
+// that cannot be decompressed in place takes the general path, and one whose values
+// would overwrite chunk bytes still to be read first moves them out.)
+
+std::vector<double> random_doubles(std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1e3, 1e3);
+  std::vector<double> v(n);
+  for (double& x : v) x = u(rng);
+  return v;
+}
+
+TEST(InPlacePages, RequiredPagesOfEveryCompressibility) {
+  // A compressible first page before four random ones: the pages after it outgrow
+  // their values by their headers, so the first can no longer decompress in place and
+  // takes the general path; the random ones do; the last is compressible again.
+  std::string pages;
+  std::vector<double> want;
+  for (const auto& v : {ramp(0.0, 20000), random_doubles(20000, 1), random_doubles(20000, 2),
+                        random_doubles(20000, 3), random_doubles(20000, 4), ramp(7.0, 5000)}) {
+    const std::string packed = zstd(bytes_of(v));
+    pages += page(data_header(static_cast<std::int32_t>(v.size()), 0, packed.size(), v.size() * 8),
+                  packed);
+    want.insert(want.end(), v.begin(), v.end());
+  }
+  ASSERT_GT(pages.size(), std::size_t{600} << 10);
+  const ReadBoth got = read_both(
+      craft(pages, static_cast<std::int64_t>(want.size()), static_cast<int>(Codec::zstd)));
+  expect_same_doubles(got.column, want, "column");
+  expect_same_doubles(got.chunk, want, "chunk");
+}
+
+TEST(InPlacePages, OneLargePage) {
+  const std::vector<double> want = random_doubles(90000, 5);
+  const std::string packed = zstd(bytes_of(want));
+  const std::string one = page(data_header(90000, 0, packed.size(), want.size() * 8), packed);
+  const ReadBoth got = read_both(craft(one, 90000, static_cast<int>(Codec::zstd)));
+  expect_same_doubles(got.column, want, "column");
+  expect_same_doubles(got.chunk, want, "chunk");
+}
+
+TEST(InPlacePages, OptionalV2PagesCompressedOrNot) {
+  // v2 pages of an OPTIONAL column: their levels precede the compressed values (kept
+  // before the values decompress over them); the uncompressed middle page is read from
+  // the chunk itself, which its values would overwrite: the rest of the chunk moves out.
+  const std::vector<std::vector<double>> parts{random_doubles(30000, 6), random_doubles(20000, 7),
+                                               random_doubles(30000, 8)};
+  std::string v2;
+  std::vector<double> want;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const std::vector<double>& v = parts[k];
+    const bool compressed = k != 1;
+    const std::string levels = present_run(static_cast<std::uint32_t>(v.size()));
+    const std::string values = compressed ? zstd(bytes_of(v)) : bytes_of(v);
+    PageHeader h;
+    h.type = static_cast<int>(PageType::data_page_v2);
+    h.uncompressed_page_size = static_cast<std::int32_t>(levels.size() + v.size() * 8);
+    h.compressed_page_size = static_cast<std::int32_t>(levels.size() + values.size());
+    DataPageHeaderV2 d;
+    d.num_values = d.num_rows = static_cast<std::int32_t>(v.size());
+    d.definition_levels_byte_length = static_cast<std::int32_t>(levels.size());
+    d.is_compressed = compressed;
+    h.data_v2 = d;
+    v2 += page(h, levels + values);
+    want.insert(want.end(), v.begin(), v.end());
+  }
+  const ReadBoth got =
+      read_both(craft(v2, static_cast<std::int64_t>(want.size()), static_cast<int>(Codec::zstd),
+                      false, PhysicalType::float64, true));
+  expect_same_doubles(got.column, want, "column");
+  expect_same_doubles(got.chunk, want, "chunk");
+  EXPECT_TRUE(got.chunk_valid.empty());
+}
+
+TEST(InPlacePages, OptionalV1PagesWithNulls) {
+  // v1 pages whose level prefix is decompressed over the rows before them; the second
+  // holds NULLs (bit-packed levels: not the predicted layout, the general path).
+  std::string pages;
+  std::vector<double> want;
+  std::vector<std::uint8_t> valid;
+  for (int k = 0; k < 3; ++k) {
+    const std::vector<double> v = random_doubles(30000, 10 + static_cast<std::uint64_t>(k));
+    std::vector<std::uint32_t> lv(v.size(), 1);
+    std::vector<double> present;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (k == 1 && i % 97 == 3) lv[i] = 0;
+      if (lv[i] != 0) present.push_back(v[i]);
+      want.push_back(lv[i] != 0 ? v[i] : std::nan(""));
+      valid.push_back(static_cast<std::uint8_t>(lv[i]));
+    }
+    std::string levels;
+    rle_encode(lv, 1, levels);
+    pages += v1_page(static_cast<std::int32_t>(v.size()), levels, bytes_of(present));
+  }
+  const ReadBoth got =
+      read_both(craft(pages, static_cast<std::int64_t>(want.size()), static_cast<int>(Codec::zstd),
+                      false, PhysicalType::float64, true));
+  expect_same_doubles(got.column, want, "column");
+  expect_same_doubles(got.chunk, want, "chunk");
+  EXPECT_EQ(got.column_valid, valid);
+  EXPECT_EQ(got.chunk_valid, valid);
+}
+
 TEST(BadInput, TruncatedFiles) {
   const std::string good = test::read_file(fixture("flat_zstd.parquet"));
   for (const std::size_t keep : {std::size_t{0}, std::size_t{3}, std::size_t{11}, std::size_t{100},
