@@ -254,22 +254,17 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
   data.reserve_readers(threads);
 
   // One pipeline on one pool: every thread takes the first piece of rows ready to
-  // evaluate, else decodes the next column chunk in file order. A batch's view (a
+  // evaluate, else decodes the next column chunk in file order. A batch's storage (a
   // slot) is taken when its first chunk is handed out and given back when its last
-  // piece is evaluated; as many slots as threads (at least 2). The decoded chunks'
-  // storage is pooled across slots, and at most one batch's chunks plus one per thread
-  // are held at once (a thread waits rather than start another): on two threads, 5
-  // chunk buffers where whole slots took 6 (a chunk buffer is 1.1 MB for the
-  // benchmark's row groups, and fresh memory is dear on virtual machines). One chunk
-  // fewer made the threads wait for each other: in process, median 17.4 -> 22 ms
-  // (docs/benchmarks.md). Chunks are handed out in file order, so the batch whose chunks
-  // are held always completes: the wait cannot deadlock. No barrier between batches,
-  // so a core that finishes early always finds work.
+  // piece is evaluated; as many slots as threads (at least 2) keep every core busy while
+  // bounding memory to that many batches of the projected columns. (One more slot was
+  // no faster in process and slower as a fresh process: 2.7 MB more fresh memory for
+  // the benchmark's 3 columns, dear on virtual machines; docs/benchmarks.md.) No
+  // barrier between batches, so a core that finishes early always finds work.
   struct Slot {
     BatchView view;
     std::size_t batch = 0;
     std::size_t chunks_left = 0;  // chunks not yet decoded
-    std::size_t chunks_held = 0;  // chunks handed out for this batch
     std::size_t pieces_left = 0;  // pieces not yet evaluated
   };
   struct Piece {
@@ -285,9 +280,6 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
     }
   }
   std::vector<Slot> slot_pool(std::min(n_batches, std::max<std::size_t>(2, threads)));
-  std::vector<io::parquet::DoubleChunk> spare_chunks;  // storage of given-back slots
-  std::size_t chunks_held = 0;
-  const std::size_t max_chunks_held = names.size() + threads;
   std::vector<std::size_t> free_slots;
   for (std::size_t i = slot_pool.size(); i-- > 0;) free_slots.push_back(i);
   std::vector<std::ptrdiff_t> slot_of(n_batches, -1);
@@ -321,16 +313,6 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
       scale_known = true;
     }
   }
-  // With the lock held: a slot and its chunks' storage are free again.
-  const auto give_back = [&](std::size_t si) {
-    Slot& slot = slot_pool[si];
-    for (io::parquet::DoubleChunk& c : slot.view.doubles) {
-      if (c.has_storage()) spare_chunks.push_back(std::move(c));
-    }
-    chunks_held -= slot.chunks_held;
-    slot.chunks_held = 0;
-    free_slots.push_back(si);
-  };
   // With the lock held: a batch's evaluation is over.
   const auto finished = [&](std::size_t si) {
     ++slots_done;
@@ -339,7 +321,7 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
       first_slot = si;
       return;
     }
-    give_back(si);
+    free_slots.push_back(si);
   };
   // With the lock held: makes a decoded batch's pieces ready (all of them at once, in
   // row order).
@@ -423,7 +405,7 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
     choose(w);
     lock.lock();
     gather_pending = false;
-    give_back(first_slot);
+    free_slots.push_back(first_slot);
     release_held();
     wake.notify_all();
   };
@@ -515,11 +497,11 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
       if (next_chunk < chunks.size()) {
         const Chunk chunk = chunks[next_chunk];
         std::ptrdiff_t si = slot_of[chunk.batch];
-        if (chunks_held >= max_chunks_held || (si < 0 && free_slots.empty())) {
-          wake.wait(lock);
-          continue;
-        }
         if (si < 0) {
+          if (free_slots.empty()) {
+            wake.wait(lock);
+            continue;
+          }
           si = static_cast<std::ptrdiff_t>(free_slots.back());
           free_slots.pop_back();
           slot_of[chunk.batch] = si;
@@ -533,13 +515,6 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
         }
         const std::size_t chunk_no = next_chunk++;
         Slot& slot = slot_pool[static_cast<std::size_t>(si)];
-        ++chunks_held;
-        ++slot.chunks_held;
-        io::parquet::DoubleChunk& into = slot.view.doubles[chunk.column];
-        if (!into.has_storage() && !spare_chunks.empty()) {
-          into = std::move(spare_chunks.back());
-          spare_chunks.pop_back();
-        }
         lock.unlock();
         try {
           data.read_column(chunk.batch, column_refs[chunk.column], chunk.column, slot.view, t);

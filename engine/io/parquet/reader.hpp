@@ -27,7 +27,6 @@
 #include <span>
 #include <string>
 #include <string_view>
-#include <utility>
 #include <variant>
 #include <vector>
 
@@ -78,13 +77,6 @@ class OverwrittenBuffer {
  public:
   OverwrittenBuffer() = default;
   explicit OverwrittenBuffer(std::size_t n) { get(n); }
-  OverwrittenBuffer(OverwrittenBuffer&& o) noexcept
-      : data_(std::move(o.data_)), capacity_(std::exchange(o.capacity_, 0)) {}
-  OverwrittenBuffer& operator=(OverwrittenBuffer&& o) noexcept {
-    data_ = std::move(o.data_);
-    capacity_ = std::exchange(o.capacity_, 0);
-    return *this;
-  }
   // Room for at least n values (n + slack when it grows); the old values are lost. On
   // a failed allocation the buffer is as it was.
   T* get(std::size_t n, std::size_t slack = 0) {
@@ -95,7 +87,6 @@ class OverwrittenBuffer {
     return data_.get();
   }
   [[nodiscard]] T* data() const { return data_.get(); }
-  [[nodiscard]] std::size_t capacity() const { return capacity_; }
 
  private:
   std::unique_ptr<T[]> data_;
@@ -115,9 +106,6 @@ class DoubleChunk {
   [[nodiscard]] const double* values() const { return buffer_.data() + kHeadroom; }
   [[nodiscard]] const std::vector<std::uint8_t>& validity() const { return validity_; }
   [[nodiscard]] std::size_t size() const { return rows_; }
-  // Whether it holds storage for rows (beyond the headroom a chunk starts with): a scan
-  // passes such chunks from batch to batch.
-  [[nodiscard]] bool has_storage() const { return buffer_.capacity() > kHeadroom; }
 
  private:
   friend class ParquetReader;
