@@ -373,8 +373,8 @@ struct Workspace {
   // chunk slightly larger than the first: 2.8 MB of fresh memory per worker, not 1).
   detail::OverwrittenBuffer<std::uint8_t> chunk;
   std::vector<std::uint8_t> scratch;
-  std::vector<std::uint8_t>
-      level_copy;  // a V2 page's levels, before its values decompress in place
+  // A v2 page's levels, kept before its values decompress in place over them.
+  std::vector<std::uint8_t> level_copy;
   std::vector<std::uint32_t> levels, idx;
   Decompressor decompressor;
 };
