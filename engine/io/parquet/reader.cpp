@@ -441,8 +441,9 @@ class ChunkDecoder {
   ColumnValues dict_;
   Workspace& ws_;
   // Whether the next `n` values written (from row_ on) end at or before `limit`, which
-  // lies in the values' storage.
+  // lies in the values' storage; always, when the chunk is not read in place.
   [[nodiscard]] bool values_end_before(std::size_t n, const std::uint8_t* limit) const {
+    if (!in_place_) return true;
     return n <= rows_ - row_ && direct_ + (row_ + n) * sizeof(double) <= limit;
   }
 
