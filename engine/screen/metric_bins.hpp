@@ -80,11 +80,6 @@ struct GatheredBins {
   std::vector<GatheredRows> parts;
 
   [[nodiscard]] bool has(std::size_t bin) const { return !taken.empty() && taken[bin] != 0; }
-  [[nodiscard]] std::size_t size() const {
-    std::size_t n = 0;
-    for (const GatheredRows& p : parts) n += p.values.size();
-    return n;
-  }
 };
 
 // Per bin, whether any of `ranges` (read in `scale`) reaches it; kMetricBins + 1 entries,

@@ -379,6 +379,10 @@ struct Workspace {
   Decompressor decompressor;
 };
 
+// The longest level prefix a compressed v1 page may put before its rows when it
+// decompresses straight to them (ChunkDecoder::direct_page).
+constexpr std::size_t kMaxLevelPrefix = 16;
+
 class ChunkDecoder {
  public:
   ChunkDecoder(const Source& src, const ColumnMetaData& meta, const Leaf& leaf, std::int64_t rows,
@@ -721,11 +725,10 @@ bool ChunkDecoder::direct_page(std::span<const std::uint8_t> in, std::size_t out
       out_size != prefix + n * width) {
     return false;
   }
-  constexpr std::size_t kMaxPrefix = 16;
   std::uint8_t* dst = base + row_ * width;
   const std::size_t room = row_ * width + (direct_ != nullptr ? headroom_ : 0);
-  if (prefix > kMaxPrefix || prefix > room) return false;
-  std::uint8_t saved[kMaxPrefix], head[kMaxPrefix];
+  if (prefix > kMaxLevelPrefix || prefix > room) return false;
+  std::uint8_t saved[kMaxLevelPrefix], head[kMaxLevelPrefix];
   std::memcpy(saved, dst - prefix, prefix);
   if (in_place_ && !levels.empty()) {
     // A V2 page's levels precede its values in the chunk, where the values are about
@@ -848,8 +851,7 @@ Column ChunkDecoder::decode(Column reuse) {
     const std::size_t values_bytes = rows_ * sizeof(double);
     const std::size_t margin = in_place_margin(meta_.codec, values_bytes);
     if (margin > 0 && chunk_len / 4 >= margin) {
-      tail = margin + 16 + (chunk_len > values_bytes ? chunk_len - values_bytes : 0);
-      tail = (tail + sizeof(double) - 1) / sizeof(double) * sizeof(double);
+      tail = margin + kMaxLevelPrefix + (chunk_len > values_bytes ? chunk_len - values_bytes : 0);
     }
   }
   std::visit(
@@ -903,8 +905,7 @@ Column ChunkDecoder::decode(Column reuse) {
     auto body = buf.subspan(pos, static_cast<std::size_t>(ph.compressed_page_size));
     pos += static_cast<std::size_t>(ph.compressed_page_size);
     // In place, before a page whose writes could reach bytes still to be read.
-    const auto move_out_unless = [&](bool safe) {
-      if (!in_place_ || safe) return;
+    const auto move_page_out = [&] {
       move_out(header_pos);
       body = buf.subspan(body_pos, body.size());
     };
@@ -951,9 +952,10 @@ Column ChunkDecoder::decode(Column reuse) {
         }
         const auto n = static_cast<std::size_t>(ph.data->num_values);
         bool done = direct_page(body, usize, n, ph.data->encoding, true, {});
-        if (!done && in_place_) {
-          // Decompressed to the scratch first, the values may reach its body's end.
-          move_out_unless(values_end_before(n, body.data() + body.size()));
+        // Not in place (too little room past it): decompressed to the scratch first, the
+        // values may reach its body's end, no further; else out of place.
+        if (!done && !values_end_before(n, body.data() + body.size())) {
+          move_page_out();
           done = direct_page(body, usize, n, ph.data->encoding, true, {});
         }
         if (!done) {
@@ -981,16 +983,16 @@ Column ChunkDecoder::decode(Column reuse) {
           return body.subspan(static_cast<std::size_t>(h.repetition_levels_byte_length),
                               static_cast<std::size_t>(h.definition_levels_byte_length));
         };
-        if (compressed &&
-            direct_page(body.subspan(lv), usize - lv, n, h.encoding, false, levels_of())) {
-          continue;
-        }
+        const auto direct = [&] {
+          return compressed &&
+                 direct_page(body.subspan(lv), usize - lv, n, h.encoding, false, levels_of());
+        };
+        if (direct()) continue;
         // Values read from the page itself must not be written over; decompressed to
         // the scratch first, they may reach its body's end.
-        move_out_unless(values_end_before(n, compressed ? body.data() + body.size() : body.data()));
-        if (compressed &&
-            direct_page(body.subspan(lv), usize - lv, n, h.encoding, false, levels_of())) {
-          continue;
+        if (!values_end_before(n, compressed ? body.data() + body.size() : body.data())) {
+          move_page_out();
+          if (direct()) continue;
         }
         const auto levels = levels_of();
         std::span<const std::uint8_t> values = body.subspan(lv);
