@@ -1,5 +1,7 @@
 #include "engine/screen/worker_pool.hpp"
 
+#include <sched.h>
+
 #include <algorithm>
 #include <condition_variable>
 #include <exception>
@@ -18,6 +20,56 @@ __attribute__((noinline)) void warm_stack() {
   for (std::size_t i = 0; i < sizeof(page); i += 4096) page[i] = 0;
 }
 
+// Where one run's tasks execute. When the caller may use at least as many CPUs as the
+// run has tasks, each task has a CPU of its own for the run: task 0 the one the caller
+// is on, task i the i-th other CPU it may use; the caller is pinned to its CPU until
+// the placement ends, then given back its mask. Otherwise (fewer CPUs, a failed
+// affinity call) every task may run wherever the caller may. Best effort: a failed
+// call changes only where tasks run, never what they compute.
+class Placement {
+ public:
+  explicit Placement(std::size_t n) {
+    CPU_ZERO(&caller_mask_);
+    known_ = ::sched_getaffinity(0, sizeof caller_mask_, &caller_mask_) == 0;
+    if (!known_ || n < 2 || static_cast<std::size_t>(CPU_COUNT(&caller_mask_)) < n) return;
+    const int here = ::sched_getcpu();
+    if (here < 0 || here >= CPU_SETSIZE || !CPU_ISSET(here, &caller_mask_)) return;
+    cpus_.push_back(here);
+    for (int c = 0; c < CPU_SETSIZE && cpus_.size() < n; ++c) {
+      if (c != here && CPU_ISSET(c, &caller_mask_)) cpus_.push_back(c);
+    }
+    const cpu_set_t mine = only(here);
+    pinned_ = ::sched_setaffinity(0, sizeof mine, &mine) == 0;
+    if (!pinned_) cpus_.clear();
+  }
+  ~Placement() {
+    if (pinned_) ::sched_setaffinity(0, sizeof caller_mask_, &caller_mask_);
+  }
+  Placement(const Placement&) = delete;
+  Placement& operator=(const Placement&) = delete;
+
+  // Moves the calling pool thread to where task `i` runs (a pool thread may still be
+  // pinned by an earlier run).
+  void enter(std::size_t i) const {
+    if (!known_) return;
+    const cpu_set_t mask = i < cpus_.size() ? only(cpus_[i]) : caller_mask_;
+    ::sched_setaffinity(0, sizeof mask, &mask);
+  }
+
+ private:
+  static cpu_set_t only(int cpu) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    return one;
+  }
+
+  cpu_set_t caller_mask_;
+  bool known_ = false;
+  bool pinned_ = false;
+  std::vector<int> cpus_;  // by task index; empty: no task is pinned
+};
+
 class Pool {
  public:
   static Pool& instance() {
@@ -33,8 +85,10 @@ class Pool {
   void run(std::size_t n, const std::function<void(std::size_t)>& task) {
     const std::lock_guard turn(turn_);
     grow(n - 1);
+    const Placement placement(n);
     {
       const std::lock_guard lock(mutex_);
+      placement_ = &placement;
       task_ = &task;
       n_ = n;
       next_ = 1;
@@ -50,9 +104,10 @@ class Pool {
     std::unique_lock lock(mutex_);
     // Indices no pool thread has taken yet run here: a pool thread slow to wake
     // delays nothing.
-    while (next_ < n_) take(lock);
+    while (next_ < n_) take(lock, false);
     done_.wait(lock, [&] { return running_ == 0; });
     task_ = nullptr;
+    placement_ = nullptr;
     for (const std::exception_ptr& e : errors_) {
       if (e) {
         const std::exception_ptr first = e;
@@ -84,12 +139,15 @@ class Pool {
     }
   }
 
-  // With `lock` held and next_ < n_: runs the next index, unlocked meanwhile.
-  void take(std::unique_lock<std::mutex>& lock) {
+  // With `lock` held and next_ < n_: runs the next index, unlocked meanwhile; a pool
+  // thread first moves to where that index runs (the caller is placed already).
+  void take(std::unique_lock<std::mutex>& lock, bool pool_thread) {
     const std::size_t i = next_++;
     ++running_;
     const auto* task = task_;
+    const Placement* placement = placement_;
     lock.unlock();
+    if (pool_thread) placement->enter(i);
     std::exception_ptr error;
     try {
       (*task)(i);
@@ -106,7 +164,7 @@ class Pool {
     for (;;) {
       wake_.wait(lock, [&] { return stop_ || (task_ != nullptr && next_ < n_); });
       if (stop_) return;
-      take(lock);
+      take(lock, true);
     }
   }
 
@@ -115,6 +173,7 @@ class Pool {
   std::condition_variable wake_, done_;
   std::vector<std::thread> threads_;
   const std::function<void(std::size_t)>* task_ = nullptr;
+  const Placement* placement_ = nullptr;  // the current run's, with task_
   std::size_t n_ = 0, next_ = 0, running_ = 0;
   std::vector<std::exception_ptr> errors_;
   bool stop_ = false;

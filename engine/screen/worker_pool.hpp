@@ -7,6 +7,14 @@
 // 7 % of a 1,000,000-row screen. start_workers() creates the threads, and touches the
 // first 64 KiB of their stacks, early (the command line calls it before it opens the
 // dataset), so they are ready by the time the first scan needs them.
+//
+// Each task of a run has a CPU of its own while the run lasts, when the caller may use
+// at least as many CPUs as the run has tasks: the scheduler otherwise often woke the
+// pool thread on the caller's CPU and left the two sharing it for several
+// milliseconds (per-event CPU timelines: a median 7.7 ms of a 20 ms screen, and a
+// thread migrated in 26 of 40 runs). Pinned, a 1,000,000-row screen's median went from
+// 23.3 to 19.8 ms as a fresh process and from 17.9 to 14.4 ms in process
+// (docs/benchmarks.md, session 8).
 #pragma once
 
 #include <cstddef>
@@ -23,6 +31,12 @@ void start_workers();
 // threads when it has fewer). Each index runs exactly once, on one thread. The first
 // exception, by index, is rethrown once all have ended. Calls from different threads
 // take turns; a task must not call run_parallel itself.
+//
+// Where the tasks run: with n >= 2 and at least n CPUs in the caller's affinity mask,
+// task 0 stays on the CPU the caller is on and task i gets the i-th other CPU of the
+// mask, each pinned to it; the caller's mask is given back before the call returns
+// (pool threads stay pinned until their next task). Otherwise every task may run on
+// any CPU of the caller's mask. Placement is best effort and never changes results.
 void run_parallel(std::size_t n, const std::function<void(std::size_t)>& task);
 
 }  // namespace mountscreen::screen

@@ -1,7 +1,9 @@
 #include "engine/screen/worker_pool.hpp"
 
 #include <gtest/gtest.h>
+#include <sched.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <set>
@@ -78,6 +80,72 @@ TEST(WorkerPool, CallsFromSeveralThreadsTakeTurns) {
   }
   for (std::thread& t : callers) t.join();
   EXPECT_EQ(total.load(), 3L * 50 * (1 + 2 + 3 + 4));
+}
+
+// The CPUs the calling thread may run on.
+std::set<int> allowed_cpus() {
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  EXPECT_EQ(sched_getaffinity(0, sizeof mask, &mask), 0);
+  std::set<int> cpus;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (CPU_ISSET(c, &mask)) cpus.insert(c);
+  }
+  return cpus;
+}
+
+void allow_only(const std::set<int>& cpus) {
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  for (const int c : cpus) CPU_SET(c, &mask);
+  ASSERT_EQ(sched_setaffinity(0, sizeof mask, &mask), 0);
+}
+
+// Each task's allowed CPUs, as the task itself sees them. The tasks wait for each other
+// (up to a time limit), so that each runs on a thread of its own: a task left untaken
+// by a slow pool thread would otherwise run on the caller's, on the caller's CPU.
+std::vector<std::set<int>> task_cpus(std::size_t n) {
+  std::vector<std::set<int>> seen(n);
+  std::atomic<std::size_t> started{0};
+  run_parallel(n, [&](std::size_t i) {
+    seen[i] = allowed_cpus();
+    ++started;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (started.load() < n && std::chrono::steady_clock::now() < until) {
+      std::this_thread::yield();
+    }
+  });
+  return seen;
+}
+
+TEST(WorkerPool, EachTaskHasACpuOfItsOwnWhenThereAreEnough) {
+  const std::set<int> before = allowed_cpus();
+  if (before.size() < 2) GTEST_SKIP() << "one CPU: nothing to place";
+  for (std::size_t n = 2; n <= std::min<std::size_t>(before.size(), 4); ++n) {
+    const std::vector<std::set<int>> seen = task_cpus(n);
+    std::set<int> used;
+    for (std::size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(seen[i].size(), 1U) << "task " << i << " of " << n;
+      EXPECT_TRUE(before.count(*seen[i].begin())) << "task " << i << " outside the caller's CPUs";
+      used.insert(*seen[i].begin());
+    }
+    EXPECT_EQ(used.size(), n) << "two tasks shared a CPU";
+    EXPECT_EQ(allowed_cpus(), before) << "the caller's mask was not given back";
+  }
+}
+
+TEST(WorkerPool, TasksRunWhereTheCallerMayWhenCpusAreTooFew) {
+  const std::set<int> before = allowed_cpus();
+  if (before.size() < 2) GTEST_SKIP() << "one CPU: nothing to place";
+  task_cpus(2);  // pins the pool thread, as a scan would
+  // More tasks than CPUs: none is pinned, and the pool threads leave their old CPU.
+  for (const std::set<int>& s : task_cpus(before.size() + 1)) EXPECT_EQ(s, before);
+  // A caller allowed one CPU: its tasks are allowed that CPU, and only it.
+  const std::set<int> one{*before.rbegin()};
+  allow_only(one);
+  for (const std::set<int>& s : task_cpus(2)) EXPECT_EQ(s, one);
+  EXPECT_EQ(allowed_cpus(), one);
+  allow_only(before);
 }
 
 }  // namespace
