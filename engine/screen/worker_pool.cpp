@@ -72,9 +72,12 @@ class Placement {
 
 class Pool {
  public:
+  // Never destroyed: its threads wait for work until the process ends. Ending them at
+  // exit (wake each, join it) took 0.4 ms of every run, a wake-up on another CPU and
+  // a wait for it, and freed nothing the end of the process does not.
   static Pool& instance() {
-    static Pool pool;
-    return pool;
+    static Pool* const pool = new Pool;
+    return *pool;
   }
 
   void start(std::size_t threads) {
@@ -117,15 +120,6 @@ class Pool {
     }
   }
 
-  ~Pool() {
-    {
-      const std::lock_guard lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_all();
-    for (std::thread& t : threads_) t.join();
-  }
-
  private:
   Pool() = default;
 
@@ -162,8 +156,7 @@ class Pool {
   void loop() {
     std::unique_lock lock(mutex_);
     for (;;) {
-      wake_.wait(lock, [&] { return stop_ || (task_ != nullptr && next_ < n_); });
-      if (stop_) return;
+      wake_.wait(lock, [&] { return task_ != nullptr && next_ < n_; });
       take(lock, true);
     }
   }
@@ -176,7 +169,6 @@ class Pool {
   const Placement* placement_ = nullptr;  // the current run's, with task_
   std::size_t n_ = 0, next_ = 0, running_ = 0;
   std::vector<std::exception_ptr> errors_;
-  bool stop_ = false;
 };
 
 }  // namespace

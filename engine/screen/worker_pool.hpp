@@ -1,5 +1,6 @@
 // The threads a scan and its thresholds run on: one pool per process, its threads
-// created once and then reused, instead of fresh threads per scan and per pass.
+// created once and then reused, instead of fresh threads per scan and per pass, and
+// left waiting when the process ends (never joined: that cost every run 0.4 ms).
 //
 // Why: on this project's virtual machines a thread created when a scan starts began
 // its first column chunk up to 1.5 ms after the calling thread (its stack faulted in
