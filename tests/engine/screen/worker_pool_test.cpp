@@ -23,6 +23,19 @@ TEST(WorkerPool, EveryIndexRunsOnce) {
   }
 }
 
+// Called by each of `n` tasks: counts it in and waits until all `n` have come, which
+// ends only if they run at the same time. False after 10 s without them (a time limit
+// turns a sequential pool into a failure rather than a hang).
+bool meet(std::atomic<std::size_t>& started, std::size_t n) {
+  ++started;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (started.load() < n) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::yield();
+  }
+  return true;
+}
+
 TEST(WorkerPool, TasksRunSideBySideOnTheirOwnThreads) {
   // Each task waits until all three have started: that ends only if they run at the
   // same time, on three threads (the caller's for index 0). A time limit turns a
@@ -34,15 +47,7 @@ TEST(WorkerPool, TasksRunSideBySideOnTheirOwnThreads) {
   const auto caller = std::this_thread::get_id();
   run_parallel(kTasks, [&](std::size_t i) {
     ids[i] = std::this_thread::get_id();
-    ++started;
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    while (started.load() < kTasks) {
-      if (std::chrono::steady_clock::now() > until) {
-        all_met = false;
-        return;
-      }
-      std::this_thread::yield();
-    }
+    if (!meet(started, kTasks)) all_met = false;
   });
   EXPECT_TRUE(all_met.load());
   EXPECT_EQ(ids[0], caller);
@@ -101,20 +106,18 @@ void allow_only(const std::set<int>& cpus) {
   ASSERT_EQ(sched_setaffinity(0, sizeof mask, &mask), 0);
 }
 
-// Each task's allowed CPUs, as the task itself sees them. The tasks wait for each other
-// (up to a time limit), so that each runs on a thread of its own: a task left untaken
-// by a slow pool thread would otherwise run on the caller's, on the caller's CPU.
+// Each task's allowed CPUs, as the task itself sees them. The tasks meet, so that each
+// runs on a thread of its own: a task left untaken by a slow pool thread would
+// otherwise run on the caller's, on the caller's CPU.
 std::vector<std::set<int>> task_cpus(std::size_t n) {
   std::vector<std::set<int>> seen(n);
   std::atomic<std::size_t> started{0};
+  std::atomic<bool> all_met{true};
   run_parallel(n, [&](std::size_t i) {
     seen[i] = allowed_cpus();
-    ++started;
-    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
-    while (started.load() < n && std::chrono::steady_clock::now() < until) {
-      std::this_thread::yield();
-    }
+    if (!meet(started, n)) all_met = false;
   });
+  EXPECT_TRUE(all_met.load()) << n << " tasks did not run side by side";
   return seen;
 }
 
