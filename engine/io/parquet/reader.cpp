@@ -952,8 +952,10 @@ Column ChunkDecoder::decode(Column reuse) {
         }
         const auto n = static_cast<std::size_t>(ph.data->num_values);
         bool done = direct_page(body, usize, n, ph.data->encoding, true, {});
-        // Not in place (too little room past it): decompressed to the scratch first, the
-        // values may reach its body's end, no further; else out of place.
+        // Refused straight to the rows (say, too little room for zstd's margin): they are
+        // decompressed to the scratch and copied, which may write up to this page's end
+        // and no further. Past it, the rest of the chunk moves out first and the
+        // straight way is tried again there.
         if (!done && !values_end_before(n, body.data() + body.size())) {
           move_page_out();
           done = direct_page(body, usize, n, ph.data->encoding, true, {});
