@@ -24,10 +24,10 @@ target_link_libraries(evaluator_bench PRIVATE
 
 # The in-process side of bench/screen_vs_duckdb.mjs: `screen RULES DATA` as a call in a
 # process that stays up, as DuckDB's queries run in its instance. Linked as `screen`
-# is (static, its heap on huge pages), so the two differ only in process start.
+# is (static), so the two differ only in process start.
 add_executable(screen_server screen_server.cpp)
 target_link_libraries(screen_server PRIVATE
-  mountscreen_screen mountscreen_bench_common mountscreen_options mountscreen_memory)
+  mountscreen_screen mountscreen_bench_common mountscreen_options)
 if(MOUNTSCREEN_STATIC_PROGRAM)
   target_link_options(screen_server PRIVATE -static)
 endif()

@@ -201,7 +201,7 @@ void BM_BinnedThresholds(benchmark::State& state) {
   counter.add(rows.metric.data(), rows.flags.data(), kRows);
   counter.flush_into(rows.bins);
   for (auto _ : state) {
-    screen::BinnedMetric b(rows, 1);  // one thread: a per-core figure
+    screen::BinnedMetric b(rows);  // on the calling thread: a per-core figure
     b.want_included_percentile(95.0);
     b.want_select(screen::kValid, static_cast<std::size_t>(b.counts().included - 1));
     const double limit = b.included_percentile(95.0);

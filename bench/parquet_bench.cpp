@@ -18,12 +18,14 @@
 #include <sstream>
 #include <string>
 
+#include "engine/exec/executor.hpp"
 #include "engine/io/parquet/reader.hpp"
 #include "engine/io/parquet/writer.hpp"
 
 namespace {
 
 using namespace mountscreen::io;
+namespace exec = mountscreen::exec;
 
 std::string env(const char* name, const char* fallback) {
   const char* v = std::getenv(name);
@@ -40,7 +42,8 @@ void BM_ReadColumns(benchmark::State& state) {
   std::stringstream ss(env("MOUNTSCREEN_BENCH_COLUMNS", "EA_CG_z,Gamma_5_1_5,VDV"));
   for (std::string n; std::getline(ss, n, ',');) names.push_back(n);
   parquet::ReaderOptions options;
-  options.threads = static_cast<unsigned>(state.range(0));
+  exec::Executor options_executor(static_cast<int>(state.range(0)));
+  options.executor = &options_executor;
   std::int64_t rows = 0;
   double check = 0;
   for (auto _ : state) {
@@ -50,7 +53,7 @@ void BM_ReadColumns(benchmark::State& state) {
     // Batches reused from step to step, as a screening loop would; one row group per
     // thread per step.
     std::vector<Table> batch;
-    const std::size_t step = options.threads;
+    const auto step = static_cast<std::size_t>(options_executor.threads());
     for (std::size_t g = 0; g < reader.num_row_groups(); g += step) {
       reader.read_row_groups(g, std::min(step, reader.num_row_groups() - g), cols, batch);
       for (const Table& t : batch) {
@@ -106,7 +109,8 @@ void BM_WriteMcLike(benchmark::State& state) {
   const std::string out =
       (std::filesystem::temp_directory_path() / "mountscreen-bench-write.parquet").string();
   parquet::WriterOptions o;
-  o.threads = static_cast<unsigned>(state.range(0));
+  exec::Executor o_executor(static_cast<int>(state.range(0)));
+  o.executor = &o_executor;
   std::uintmax_t bytes = 0;
   for (auto _ : state) {
     parquet::ParquetWriter w(out, batch.schema(), o);

@@ -8,7 +8,7 @@
 // comes back per run:
 //   {"wall_ms": W, "cpu_ms": C, "report": {...the CLI's JSON report...}}
 // W is steady-clock wall time of the run, C the process's user + system CPU time over
-// it (all threads). Not timed: process start and exit, the one-time thread pool start.
+// it (all threads). Not timed: process start and exit; the executor lives for the process.
 //   screen_server RULES.req DATA.parquet
 #include <sys/resource.h>
 
@@ -20,7 +20,6 @@
 #include <vector>
 
 #include "engine/screen/screening.hpp"
-#include "engine/screen/worker_pool.hpp"
 
 namespace {
 
@@ -33,12 +32,14 @@ double cpu_ms() {
   return ms(ru.ru_utime) + ms(ru.ru_stime);
 }
 
-std::string screen_once(const std::string& rules, const std::string& data_path) {
+std::string screen_once(const std::string& rules, const std::string& data_path,
+                        mountscreen::exec::Executor& executor) {
   using namespace mountscreen;
-  const screen::Dataset data = screen::Dataset::open(data_path);
+  const screen::Dataset data = screen::Dataset::open(data_path, &executor);
   const expr::RuleSet set = screen::load_rules(rules, data);
   screen::ScreenOptions options;
   options.keep_rows = false;  // as the CLI without --report or --explain
+  options.executor = &executor;
   const screen::ScreenRun run = screen::run_screen({&set}, data, screen::LimitSpec{}, options);
   return screen::render_json(run.report);
 }
@@ -50,13 +51,13 @@ int main(int argc, char** argv) {
     std::fputs("usage: screen_server RULES.req DATA.parquet (one run per line on stdin)\n", stderr);
     return 2;
   }
-  mountscreen::screen::start_workers();
+  mountscreen::exec::Executor executor;
   std::string line;
   while (std::getline(std::cin, line)) {
     try {
       const double c0 = cpu_ms();
       const auto t0 = std::chrono::steady_clock::now();
-      std::string report = screen_once(argv[1], argv[2]);
+      std::string report = screen_once(argv[1], argv[2], executor);
       const auto t1 = std::chrono::steady_clock::now();
       const double c1 = cpu_ms();
       // One line per run: a JSON string holds no raw newline, so they are spacing only.

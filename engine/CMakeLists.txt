@@ -1,11 +1,11 @@
 # One target per folder; edges point one way:
 #   diag <- model <- modal <- axes, response <- analysis <- sampling
+#   exec (the threads of a run) <- io, generate, screen
 #   diag <- io (dataset I/O: knows nothing of physics or rules)
 #   screen <- report (HTML)
-#   memory: malloc on huge pages for the `screen` program, used by no library
 #   cli uses them all
 add_subdirectory(diag)
-add_subdirectory(memory)
+add_subdirectory(exec)
 add_subdirectory(model)
 add_subdirectory(modal)
 add_subdirectory(axes)

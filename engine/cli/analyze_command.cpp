@@ -8,7 +8,7 @@
 
 #include "engine/analysis/analysis.hpp"
 #include "engine/cli/commands.hpp"
-#include "engine/io/output_file.hpp"
+#include "engine/io/atomic_file.hpp"
 #include "engine/model/setup_file.hpp"
 #include "engine/response/time_stepping.hpp"
 

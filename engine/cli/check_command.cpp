@@ -16,6 +16,7 @@ namespace {
 struct CheckOptions {
   std::string rules, data;
   std::string format = "text";
+  int threads = 0;
 };
 
 int run(const CheckOptions& opt) {
@@ -28,7 +29,8 @@ int run(const CheckOptions& opt) {
                parsed.file.statements.size(), req);
     return kExitOk;
   }
-  const screen::Dataset data = screen::Dataset::open(opt.data);
+  exec::Executor executor(opt.threads);
+  const screen::Dataset data = screen::Dataset::open(opt.data, &executor);
   const expr::RuleSet rs = screen::load_rules(opt.rules, data);
   fmt::print("{}: ok against {}\n", opt.rules, opt.data);
   fmt::print("  metric       {}\n", rs.metric);
@@ -45,6 +47,7 @@ void add_check_command(CLI::App& app, Dispatch& dispatch) {
   CLI::App* sub = app.add_subcommand("check", "Parse a rule file, and bind it to a dataset's columns if one is given");
   sub->add_option("rules", opt->rules, "Rule file (.req)")->required();
   sub->add_option("data", opt->data, "Dataset whose columns the names must match (optional)");
+  add_threads_option(sub, opt->threads);
   sub->callback([opt, &dispatch] { dispatch.run = [opt] { return run(*opt); }; });
 }
 

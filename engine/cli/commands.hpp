@@ -13,6 +13,14 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
 
+// `--threads N` of every command that computes: the size of the run's executor
+// (exec::Executor; 0, the default: the CPUs this process may use).
+inline void add_threads_option(CLI::App* sub, int& threads) {
+  sub->add_option("--threads", threads,
+                  "Threads to compute on (default 0: the CPUs this process may use)")
+      ->check(CLI::NonNegativeNumber);
+}
+
 // Filled by the subcommand that was selected on the command line.
 struct Dispatch {
   std::function<int()> run;

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <map>
 #include <string>
-#include <thread>
 
 #include "engine/cli/commands.hpp"
 #include "engine/io/csv/csv_reader.hpp"
@@ -20,14 +19,15 @@ struct ConvertOptions {
   std::string input, output;
   io::parquet::Compression compression = io::parquet::Compression::zstd;
   std::size_t row_group_rows = 0;  // 0: keep the input's row groups (CSV: 128 Ki)
+  int threads = 0;
 };
 
 int run_convert(const ConvertOptions& o) {
   io::parquet::WriterOptions w;
   w.compression = o.compression;
   w.row_group_rows = o.row_group_rows ? o.row_group_rows : std::size_t{128 * 1024};
-  const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
-  w.threads = threads;
+  exec::Executor executor(o.threads);
+  w.executor = &executor;
   if (io::csv::looks_like_csv(o.input)) {
     const io::Table t = io::csv::read_csv(o.input);
     io::parquet::ParquetWriter writer(o.output, t.schema(), w);
@@ -38,7 +38,7 @@ int run_convert(const ConvertOptions& o) {
     return kExitOk;
   }
   io::parquet::ReaderOptions ro;
-  ro.threads = threads;
+  ro.executor = &executor;
   const auto reader = io::parquet::ParquetReader::open(o.input, ro);
   for (const auto& kv : reader.key_value_metadata()) {
     if (kv.value) w.key_value_metadata.emplace_back(kv.key, *kv.value);
@@ -72,6 +72,7 @@ void add_convert_command(CLI::App& app, Dispatch& dispatch) {
   cmd->add_option("--row-group-size", opts->row_group_rows,
                   "Rows per row group (default: those of a Parquet input; 131072 for CSV)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30));
+  add_threads_option(cmd, opts->threads);
   cmd->callback([opts, &dispatch] { dispatch.run = [opts] { return run_convert(*opts); }; });
 }
 

@@ -3,9 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -19,8 +17,6 @@ namespace mountscreen::cli {
 
 namespace {
 
-std::atomic<bool> g_interrupted{false};
-extern "C" void on_interrupt(int) { g_interrupted.store(true); }
 
 struct GenerateCliOptions {
   std::string setup_path;
@@ -93,7 +89,8 @@ int run(const GenerateCliOptions& opt) {
                                    "e.g. --rows 0:50000 writes the first 50000 setups of the design"));
     }
   }
-  g.threads = opt.threads;
+  exec::Executor executor(opt.threads);
+  g.executor = &executor;
   g.row_group_rows = opt.row_group_rows;
   g.compression = opt.compression == "snappy" ? io::parquet::Compression::snappy
                   : opt.compression == "none" ? io::parquet::Compression::none
@@ -102,7 +99,6 @@ int run(const GenerateCliOptions& opt) {
   const bool tty = ::isatty(STDERR_FILENO) != 0;
   ProgressBar bar(tty && !opt.quiet);
   g.progress = [&](std::uint64_t done, std::uint64_t total) { bar.update(done, total); };
-  g.cancel = &g_interrupted;
 
   std::string out = opt.output;
   if (out.empty()) out = std::filesystem::path(opt.setup_path).replace_extension(".parquet").string();
@@ -116,17 +112,8 @@ int run(const GenerateCliOptions& opt) {
                spec.n, p >> 1, p);
   }
 
-  g_interrupted = false;
-  auto previous = std::signal(SIGINT, on_interrupt);
-  generate::Summary s;
-  try {
-    s = generate::generate(setup, spec, out, g);
-  } catch (const generate::Cancelled&) {
-    std::signal(SIGINT, previous);
-    fmt::print(stderr, "\nscreen generate: interrupted; no output written\n");
-    return kExitFailure;
-  }
-  std::signal(SIGINT, previous);
+  // Ctrl-C, SIGTERM and SIGHUP end the program and remove the temporary (main.cpp).
+  const generate::Summary s = generate::generate(setup, spec, out, g);
 
   if (!opt.quiet) {
     fmt::print("wrote {} ({} rows [{}, {}) of {} {} setups, seed {}; {} threads)\n", out, s.rows,
@@ -155,7 +142,7 @@ void add_generate_command(CLI::App& app, Dispatch& dispatch) {
   sub->add_option("--method", opt->method, "mc, lhs or sobol (overrides [sampling] method)")
       ->check(CLI::IsMember({"mc", "lhs", "sobol"}));
   sub->add_option("--rows", opt->rows, "Write only rows BEGIN:END of the design (for pieces)");
-  sub->add_option("--threads", opt->threads, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  add_threads_option(sub, opt->threads);
   sub->add_option("--compression", opt->compression, "zstd (default), snappy or none")
       ->check(CLI::IsMember({"zstd", "snappy", "none"}));
   sub->add_option("--row-group-size", opt->row_group_rows, "Rows per Parquet row group (default 32768)")

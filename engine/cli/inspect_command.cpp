@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <string>
-#include <thread>
 
 #include "engine/cli/commands.hpp"
 #include "engine/io/csv/csv_reader.hpp"
@@ -18,6 +17,7 @@ namespace {
 struct InspectOptions {
   std::string data;
   bool json = false;
+  int threads = 0;
 };
 }  // namespace
 
@@ -28,6 +28,7 @@ void add_inspect_command(CLI::App& app, Dispatch& dispatch) {
   cmd->add_option("DATA", opts->data, "Parquet file, directory of Parquet part files, or CSV file")
       ->required();
   cmd->add_flag("--json", opts->json, "Print the summary as JSON (summary_format 1)");
+  add_threads_option(cmd, opts->threads);
   cmd->callback([opts, &dispatch] {
     dispatch.run = [opts] {
       io::DatasetSummary s;
@@ -35,8 +36,9 @@ void add_inspect_command(CLI::App& app, Dispatch& dispatch) {
         s = io::summarize(io::csv::read_csv(opts->data));
         s.files = {opts->data};
       } else {
+        exec::Executor executor(opts->threads);
         io::parquet::ReaderOptions ro;
-        ro.threads = std::max(1u, std::thread::hardware_concurrency());
+        ro.executor = &executor;
         s = io::summarize(io::parquet::ParquetReader::open(opts->data, ro));
       }
       const std::string out = opts->json ? io::to_json(s) : io::to_text(s);

@@ -1,7 +1,10 @@
 #include <fmt/core.h>
 
 #include <CLI/CLI.hpp>
+#include <unistd.h>
+
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -9,6 +12,7 @@
 
 #include "engine/cli/commands.hpp"
 #include "engine/diag/diagnostic.hpp"
+#include "engine/io/atomic_file.hpp"
 
 namespace {
 
@@ -29,6 +33,17 @@ constexpr Command kCommands[] = {
     {"inspect", mountscreen::cli::add_inspect_command},
     {"convert", mountscreen::cli::add_convert_command},
 };
+
+// SIGINT, SIGTERM and SIGHUP (Ctrl-C, `kill`, a batch scheduler ending the job): the
+// temporaries of unfinished outputs are removed, then the signal ends the program as
+// it would have (the exit status says which signal).
+extern "C" void on_terminating_signal(int sig) {
+  mountscreen::io::remove_temporaries_on_signal();
+  constexpr char kMessage[] = "\nscreen: interrupted; unfinished output files removed\n";
+  [[maybe_unused]] const auto n = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
 
 const Command* find_command(const std::string& name) {
   for (const Command& c : kCommands) {
@@ -74,11 +89,21 @@ int main(int argc, char** argv) {
     return cli::kExitBadInput;
   }
 
+  // A signal the program was started with ignored (`nohup`, a background job's
+  // SIGINT) stays ignored.
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction old {};
+    if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    std::signal(sig, on_terminating_signal);
+  }
   try {
     return dispatch.run ? dispatch.run() : cli::kExitBadInput;
   } catch (const InputError& e) {
     std::fputs(render_text(e.diagnostics(), e.source_text()).c_str(), stderr);
     return cli::kExitBadInput;
+  } catch (const RunError& e) {
+    std::fputs(render_text(e.diagnostics()).c_str(), stderr);
+    return cli::kExitFailure;
   } catch (const std::exception& e) {
     fmt::print(stderr, "screen: error: {}\n", e.what());
     return cli::kExitFailure;

@@ -13,10 +13,9 @@
 
 #include "engine/cli/commands.hpp"
 #include "engine/cli/screen_options.hpp"
-#include "engine/io/output_file.hpp"
+#include "engine/io/atomic_file.hpp"
 #include "engine/report/report.hpp"
 #include "engine/screen/screening.hpp"
-#include "engine/screen/worker_pool.hpp"
 
 namespace mountscreen::cli {
 
@@ -63,11 +62,12 @@ struct ScreenCliOptions {
   std::string report;                // --report OUT.html
   std::vector<std::string> scatter;  // --scatter X,Y (repeatable)
   std::size_t report_max_points = 20000;
+  int threads = 0;
 };
 
 int run(const ScreenCliOptions& opt, bool compare) {
-  screen::start_workers();  // ready (scheduled, stacks touched) by the time the scan starts
-  const screen::Dataset data = screen::Dataset::open(opt.data);
+  exec::Executor executor(opt.threads);
+  const screen::Dataset data = screen::Dataset::open(opt.data, &executor);
   report::ReportOptions ro;  // --scatter is checked against the columns before any screening work
   ro.scatter = report::resolve_scatter(opt.scatter, data);
   ro.max_points = opt.report_max_points;
@@ -96,6 +96,7 @@ int run(const ScreenCliOptions& opt, bool compare) {
   for (const auto& s : sets) ptrs.push_back(&s);
   screen::ScreenOptions so;
   so.per_row_detail = !opt.explain.empty();
+  so.executor = &executor;
   so.keep_rows = !opt.explain.empty() || !opt.report.empty();  // both read every row
   const screen::ScreenRun run = screen::run_screen(ptrs, data, ls, so);
   if (!opt.explain.empty())
@@ -128,6 +129,7 @@ void add_common(CLI::App* sub, ScreenCliOptions& o) {
   sub->add_option("--report-max-points", o.report_max_points,
                   "Points per report scatterplot (default 20000)")
       ->check(CLI::PositiveNumber);
+  add_threads_option(sub, o.threads);
 }
 
 }  // namespace

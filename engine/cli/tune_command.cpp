@@ -10,7 +10,6 @@
 #include "engine/cli/screen_options.hpp"
 #include "engine/screen/screening.hpp"
 #include "engine/screen/tune.hpp"
-#include "engine/screen/worker_pool.hpp"
 
 namespace mountscreen::cli {
 
@@ -27,6 +26,7 @@ struct TuneCliOptions {
   LimitOptions limit;
   std::string format = "text";
   bool write = false;
+  int threads = 0;
 };
 
 [[noreturn]] void bad(std::string message, std::string hint) {
@@ -57,9 +57,10 @@ std::vector<double> numbers(const std::string& s, char sep, const std::string& w
 }
 
 int run(const TuneCliOptions& opt) {
-  screen::start_workers();
-  const screen::Dataset data = screen::Dataset::open(opt.data);
+  exec::Executor executor(opt.threads);
+  const screen::Dataset data = screen::Dataset::open(opt.data, &executor);
   screen::TuneSpec spec;
+  spec.executor = &executor;
   spec.rules_path = opt.rules;
   spec.overrides = parse_sets(opt.sets);
   for (const auto& p : opt.params) {
@@ -97,7 +98,9 @@ int run(const TuneCliOptions& opt) {
     // Two rule sets share a switch-over threshold exactly when they include the
     // same number of setups, so both goals match the reference's included count.
     ref = screen::load_rules(opt.match_included.empty() ? opt.match_switchover : opt.match_included, data);
-    const auto rows = screen::evaluate({&*ref}, data);
+    screen::EvaluateOptions eo;
+    eo.executor = &executor;
+    const auto rows = screen::evaluate({&*ref}, data, eo);
     spec.goal.included = screen::count(rows[0]).included;
   }
   spec.limit.value = opt.limit.limit;
@@ -134,6 +137,7 @@ void add_tune_command(CLI::App& app, Dispatch& dispatch) {
   add_limit_options(sub, opt->limit);
   sub->add_option("--format", opt->format, "text (default) or json")->check(CLI::IsMember({"text", "json"}));
   sub->add_flag("--write", opt->write, "Write the tuned value(s) into the rule file's param lines, keeping comments");
+  add_threads_option(sub, opt->threads);
   sub->callback([opt, &dispatch] { dispatch.run = [opt] { return run(*opt); }; });
 }
 

@@ -119,4 +119,6 @@ InputError::InputError(Diagnostic d, std::string source_text)
           }(),
           std::move(source_text)) {}
 
+RunError::RunError(Diagnostic d) : std::runtime_error(d.message) { diagnostics_.add(std::move(d)); }
+
 }  // namespace mountscreen

@@ -83,4 +83,15 @@ class InputError : public std::runtime_error {
   std::string source_text_;
 };
 
+// Thrown when a run fails for a reason outside its input (an output that cannot be
+// written: no space, no permission): exit code 1, rendered like an InputError.
+class RunError : public std::runtime_error {
+ public:
+  explicit RunError(Diagnostic d);
+  [[nodiscard]] const Diagnostics& diagnostics() const { return diagnostics_; }
+
+ private:
+  Diagnostics diagnostics_;
+};
+
 }  // namespace mountscreen

@@ -5,11 +5,11 @@
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <cstddef>
 #include <exception>
 #include <functional>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "engine/analysis/quantities.hpp"
 #include "engine/sampling/design.hpp"
@@ -141,26 +141,61 @@ Summary generate(const Setup& setup, const SamplingSpec& spec, const std::string
   const std::uint64_t total = end - begin;
   const ChunkLayout layout(total, options.row_group_rows, options.chunk_rows);
   const std::uint64_t n_chunks = layout.count();
-  int threads = options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = static_cast<int>(std::clamp<std::uint64_t>(static_cast<std::uint64_t>(std::max(threads, 1)), 1, n_chunks));
-  const std::uint64_t slots = static_cast<std::uint64_t>(threads) * 2;
+  exec::Executor one_thread(1);
+  exec::Executor& executor = options.executor != nullptr ? *options.executor : one_thread;
+  const auto tasks = static_cast<std::size_t>(
+      std::clamp<std::uint64_t>(static_cast<std::uint64_t>(executor.threads()), 1, n_chunks));
+  const std::uint64_t slots = tasks * 2;
 
-  std::mutex mu;
-  std::condition_variable cv_ready, cv_space;
-  // Slot c % slots belongs to the worker of chunk c from when c < chunks_written +
-  // slots until it is ready, then to the writer until chunks_written passes c.
+  // Every task analyses chunks in claim order and encodes each into its ring slot; the
+  // task that makes the oldest unwritten chunk ready writes it and every ready one
+  // after it, in order. No task is the writer, so the run needs no particular number
+  // of threads to make progress: a task waiting for a slot waits for chunks that
+  // running tasks hold.
+  std::mutex mu;  // the ring's state below
+  std::condition_variable cv_space;
+  // Slot c % slots belongs to the task of chunk c from when c < chunks_written + slots
+  // until it is ready, then to the writing task until chunks_written passes c.
   std::vector<Slot> ring(slots);
-  std::uint64_t next_chunk = 0;      // next chunk a worker claims
-  std::uint64_t chunks_written = 0;  // chunks the writer has consumed
+  std::uint64_t next_chunk = 0;      // next chunk a task claims
+  std::uint64_t chunks_written = 0;  // chunks written to the file
   bool abort = false;
-  std::exception_ptr failure;
+  std::mutex write_mu;  // one task writes at a time
 
   std::vector<io::parquet::BatchEncoder> encoders;
-  encoders.reserve(static_cast<std::size_t>(threads));
-  for (int t = 0; t < threads; ++t) encoders.push_back(writer.encoder());
+  encoders.reserve(tasks);
+  for (std::size_t t = 0; t < tasks; ++t) encoders.push_back(writer.encoder());
 
-  auto worker = [&](io::parquet::BatchEncoder& encoder) {
+  Summary summary;
+  summary.threads = static_cast<int>(tasks);
+  // With write_mu held: writes the ready chunks from the oldest unwritten one on.
+  const auto write_ready = [&] {
+    for (;;) {
+      Slot* slot = nullptr;
+      {
+        const std::lock_guard lock(mu);
+        Slot& head = ring[chunks_written % slots];
+        if (abort || chunks_written == n_chunks || !head.ready) return;
+        slot = &head;
+      }
+      const std::size_t rows = slot->batch.num_rows;
+      writer.append_and_recycle(slot->batch);  // no copy; the slot gets spare buffers
+      summary.rows += rows;
+      for (int s = 0; s < kStatusCount; ++s) summary.rows_by_status[s] += slot->by_status[s];
+      {
+        const std::lock_guard lock(mu);
+        slot->ready = false;
+        ++chunks_written;
+      }
+      cv_space.notify_all();
+      if (options.progress) options.progress(summary.rows, total);
+      if (options.cancel != nullptr && options.cancel->load()) throw Cancelled();
+    }
+  };
+
+  const auto task = [&](std::size_t t) {
     try {
+      io::parquet::BatchEncoder& encoder = encoders[t];
       sampling::Sampler sampler(design);
       auto ws = std::make_unique<AnalysisWorkspace>();
       std::vector<MountSI> mounts = model.mounts();
@@ -171,7 +206,7 @@ Summary generate(const Setup& setup, const SamplingSpec& spec, const std::string
       for (;;) {
         std::uint64_t c;
         {
-          std::unique_lock lock(mu);
+          const std::lock_guard lock(mu);
           if (abort || next_chunk >= n_chunks) return;
           c = next_chunk++;
         }
@@ -203,65 +238,26 @@ Summary generate(const Setup& setup, const SamplingSpec& spec, const std::string
           cv_space.wait(lock, [&] { return abort || c < chunks_written + slots; });
           if (abort) return;
         }
-        // The slot is this worker's until it is marked ready (see `ring`).
+        // The slot is this task's until it is marked ready (see `ring`).
         encoder.encode(table, slot.batch);
         slot.by_status = by_status;
         {
-          std::lock_guard lock(mu);
+          const std::lock_guard lock(mu);
           slot.ready = true;
         }
-        cv_ready.notify_all();
+        const std::lock_guard writing(write_mu);
+        write_ready();
       }
     } catch (...) {
-      std::lock_guard lock(mu);
-      if (!failure) failure = std::current_exception();
-      abort = true;
-      cv_ready.notify_all();
-      cv_space.notify_all();
-    }
-  };
-
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<std::size_t>(threads));
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker, std::ref(encoders[static_cast<std::size_t>(t)]));
-  auto stop_workers = [&] {
-    {
-      std::lock_guard lock(mu);
-      abort = true;
-    }
-    cv_space.notify_all();
-    for (auto& t : pool) t.join();
-  };
-
-  Summary summary;
-  summary.threads = threads;
-  try {
-    for (std::uint64_t c = 0; c < n_chunks; ++c) {
-      Slot& slot = ring[c % slots];
       {
-        std::unique_lock lock(mu);
-        cv_ready.wait(lock, [&] { return failure || slot.ready; });
-        if (failure) std::rethrow_exception(failure);
-      }
-      // No worker touches the slot until chunks_written passes c (see `ring`).
-      const std::size_t rows = slot.batch.num_rows;
-      writer.append_and_recycle(slot.batch);  // no copy; the slot gets spare buffers
-      summary.rows += rows;
-      for (int s = 0; s < kStatusCount; ++s) summary.rows_by_status[s] += slot.by_status[s];
-      {
-        std::lock_guard lock(mu);
-        slot.ready = false;
-        ++chunks_written;
+        const std::lock_guard lock(mu);
+        abort = true;
       }
       cv_space.notify_all();
-      if (options.progress) options.progress(summary.rows, total);
-      if (options.cancel != nullptr && options.cancel->load()) throw Cancelled();
+      throw;  // the executor rethrows the first; the writer's destructor removes its temporary
     }
-  } catch (...) {
-    stop_workers();
-    throw;  // the writer's destructor removes its temporary file
-  }
-  stop_workers();
+  };
+  executor.parallel_for(tasks, task);
   writer.close();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return summary;

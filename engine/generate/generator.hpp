@@ -1,11 +1,11 @@
 // Dataset generation: sample a design of experiments around a setup, analyse every
 // point, and stream one row per setup to a Parquet file.
 //
-// Work: each row group is cut into equal chunks of at most `chunk_rows` rows. A
-// worker analyses a chunk into its own reusable table and encodes and compresses it
-// there (io::parquet::BatchEncoder); the calling thread only concatenates the
-// encoded chunks into row groups and writes them. `threads` workers are thus
-// `threads` cores of work.
+// Work: each row group is cut into equal chunks of at most `chunk_rows` rows. One task
+// per executor thread analyses a chunk into its own reusable table and encodes and
+// compresses it there (io::parquet::BatchEncoder); whichever task completes the oldest
+// unwritten chunk concatenates the ready chunks into row groups and writes them, so
+// the executor's threads are all cores of analysis.
 //
 // Determinism: row i depends only on (setup, method, seed, i), and chunk and row
 // group boundaries only on (begin, end, row_group_rows, chunk_rows). The writer
@@ -13,7 +13,7 @@
 // count, and the rows of a slice [b, e) are exactly rows b..e-1 of the whole design
 // (the bytes differ: pages end at chunk boundaries).
 //
-// Memory: one chunk of values per worker, at most `threads * 2` encoded chunks in
+// Memory: one chunk of values per task, at most `2 * tasks` encoded chunks in
 // flight and one row group of encoded pages in the writer; it does not grow with n.
 #pragma once
 
@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "engine/analysis/analysis.hpp"
+#include "engine/exec/executor.hpp"
 #include "engine/io/parquet/writer.hpp"
 #include "engine/model/setup.hpp"
 
@@ -33,7 +34,7 @@ namespace mountscreen::generate {
 struct Options {
   std::uint64_t begin = 0;           // first design index written
   std::uint64_t end = 0;             // one past the last (0: the design's n)
-  int threads = 0;                   // 0: all hardware threads
+  exec::Executor* executor = nullptr;  // the tasks' threads (not owned; null: the caller's only)
   // Most rows a worker analyses and encodes at a time: one data page per column.
   // 4 Ki rows make 32 kB pages, large enough for zstd and for readers' per-page
   // costs, and keep a chunk of ~300 double columns near 10 MB.
@@ -43,7 +44,8 @@ struct Options {
   std::size_t row_group_rows = 32 * 1024;
   io::parquet::Compression compression = io::parquet::Compression::zstd;
   std::string program_version;       // recorded in the file's metadata
-  // Called on the calling thread after each chunk is written (rows done, total).
+  // Called after each chunk is written (rows done, total), in order, one call at a
+  // time, on whichever of the run's threads wrote it.
   std::function<void(std::uint64_t, std::uint64_t)> progress;
   // Polled between chunks; when it becomes true the run stops and no file is left.
   const std::atomic<bool>* cancel = nullptr;

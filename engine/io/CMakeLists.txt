@@ -10,7 +10,7 @@ pkg_check_modules(MOUNTSCREEN_COMPRESS REQUIRED IMPORTED_TARGET liblz4 libbrotli
 add_library(mountscreen_io
   table.cpp
   summary.cpp
-  output_file.cpp
+  atomic_file.cpp
   parquet/thrift.cpp
   parquet/metadata.cpp
   parquet/footer.cpp
@@ -35,6 +35,6 @@ else()
   set(MOUNTSCREEN_CODECS zstd::libzstd_static Snappy::snappy ZLIB::ZLIB PkgConfig::MOUNTSCREEN_COMPRESS)
 endif()
 target_link_libraries(mountscreen_io
-  PUBLIC mountscreen_diag
+  PUBLIC mountscreen_diag mountscreen_exec
   PRIVATE mountscreen_fmt ${MOUNTSCREEN_CODECS} Threads::Threads mountscreen_options)
 target_compile_definitions(mountscreen_io PRIVATE MOUNTSCREEN_IO_VERSION="${PROJECT_VERSION}")

@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <thread>
 #include <variant>
 
 #include "engine/io/csv/csv_reader.hpp"
@@ -43,16 +42,16 @@ Dataset::Dataset(Dataset&&) noexcept = default;
 Dataset& Dataset::operator=(Dataset&&) noexcept = default;
 Dataset::~Dataset() = default;
 
-Dataset Dataset::open(const std::string& path) {
+Dataset Dataset::open(const std::string& path, exec::Executor* executor) {
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   if (io::csv::looks_like_csv(path)) {
     impl->csv = io::csv::read_csv(path);
   } else {
-    // The projected columns of a row group are decoded side by side on every core;
-    // the values do not depend on the thread count.
+    // The projected columns of a row group are decoded side by side on the executor's
+    // threads; the values do not depend on their count.
     io::parquet::ReaderOptions options;
-    options.threads = std::max(1U, std::thread::hardware_concurrency());
+    options.executor = executor;
     impl->parquet = io::parquet::ParquetReader::open(path, options);
     for (const auto& e : impl->parquet->key_value_metadata()) {
       if (e.key == io::parquet::kFloatStatisticsKey && e.value == io::parquet::kFloatStatisticsNanFree) {

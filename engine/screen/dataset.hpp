@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/exec/executor.hpp"
 #include "engine/expr/binder.hpp"
 #include "engine/expr/ranges.hpp"
 #include "engine/io/parquet/reader.hpp"
@@ -39,8 +40,10 @@ struct BatchView {
 
 class Dataset {
  public:
-  // Throws InputError (parquet-*, csv-*) for unreadable input.
-  static Dataset open(const std::string& path);
+  // Throws InputError (parquet-*, csv-*) for unreadable input. `executor` (not owned,
+  // null: the caller's thread only) decodes read()'s columns side by side; it must
+  // outlive the dataset.
+  static Dataset open(const std::string& path, exec::Executor* executor = nullptr);
   Dataset(Dataset&&) noexcept;
   Dataset& operator=(Dataset&&) noexcept;
   ~Dataset();

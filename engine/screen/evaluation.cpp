@@ -8,11 +8,9 @@
 #include <limits>
 #include <map>
 #include <mutex>
-#include <thread>
 
 #include "engine/expr/program.hpp"
 #include "engine/expr/ranges.hpp"
-#include "engine/screen/worker_pool.hpp"
 
 namespace mountscreen::screen {
 
@@ -184,9 +182,8 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
     }
   }
 
-  const unsigned hw = std::max(1U, std::thread::hardware_concurrency());
-  const auto threads =
-      static_cast<std::size_t>(options.threads > 0 ? static_cast<unsigned>(options.threads) : hw);
+  const auto threads = static_cast<std::size_t>(
+      options.executor != nullptr ? options.executor->threads() : 1);
   std::vector<Worker> workers(threads);
   for (Worker& w : workers) {
     std::size_t max_batch = 0;
@@ -536,7 +533,11 @@ std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_
       wake.wait(lock);
     }
   };
-  if (n_batches > 0) run_parallel(threads, work);
+  if (n_batches > 0 && options.executor != nullptr) {
+    options.executor->parallel_for(threads, work);
+  } else if (n_batches > 0) {
+    work(0);
+  }
   // The first failing chunk in file order decides the error, whatever the timing: the
   // chunks before it were all handed out before it, and each runs to its end.
   for (const std::exception_ptr& e : chunk_errors) {

@@ -16,6 +16,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/exec/executor.hpp"
 #include "engine/expr/bound.hpp"
 #include "engine/screen/dataset.hpp"
 #include "engine/screen/metric_bins.hpp"
@@ -81,7 +82,9 @@ struct ScanStats {
 
 struct EvaluateOptions {
   bool per_row_detail = false;  // fill first_failing and ids (for --explain)
-  int threads = 0;              // 0: every core; the results do not depend on it
+  // Decodes and evaluates on its threads (not owned; null: the caller's thread only);
+  // the results do not depend on their count.
+  exec::Executor* executor = nullptr;
   // Decide requirements from row-group statistics where they can be (the results are
   // the same either way; see Dataset::column_ranges and expr::truth_of).
   bool use_statistics = true;

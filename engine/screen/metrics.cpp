@@ -6,11 +6,9 @@
 #include <limits>
 #include <optional>
 #include <stdexcept>
-#include <thread>
 
 #include <fmt/format.h>
 
-#include "engine/screen/worker_pool.hpp"
 
 namespace mountscreen::screen {
 
@@ -274,8 +272,12 @@ KeyRange estimate_rank_keys(const MetricBins& bins, std::uint8_t need, double sh
   return r;
 }
 
-BinnedMetric::BinnedMetric(const RuleSetRows& rows, int threads)
-    : rows_(rows), bins_(rows.bins), threads_(threads), slot_(kMetricBins, -1) {
+BinnedMetric::BinnedMetric(const RuleSetRows& rows, exec::Executor* executor, Regather regather)
+    : rows_(rows),
+      bins_(rows.bins),
+      executor_(executor),
+      regather_(std::move(regather)),
+      slot_(kMetricBins, -1) {
   if (!bins_.built())
     throw std::logic_error("BinnedMetric: the rows were evaluated without metric bins");
   counts_ = binned_counts(bins_);
@@ -350,19 +352,36 @@ void BinnedMetric::open(std::size_t bin) {
   }
   opened_.resize(opened_.size() + todo.size());
   if (!rows_.gathered.taken.empty()) {
-    // Rows not kept: the bins come from the rows the scan gathered, if it gathered them.
+    // Rows not kept: the bins come from the rows the scan gathered; those it did not
+    // gather are read again, all in one more pass.
+    std::vector<std::size_t> missed;
     for (const std::size_t b : todo) {
-      if (!rows_.gathered.has(b)) {
-        throw GatherMiss(fmt::format("metric bin {} was not gathered during the scan", b));
+      if (!rows_.gathered.has(b)) missed.push_back(b);
+    }
+    GatheredBins again;
+    if (!missed.empty()) {
+      if (!regather_) {
+        throw std::logic_error(
+            fmt::format("BinnedMetric: metric bin {} was not gathered and cannot be read again",
+                        missed.front()));
+      }
+      std::sort(missed.begin(), missed.end());
+      again = regather_(missed);
+      ++regathers_;
+      for (const std::size_t b : missed) {
+        if (!again.has(b)) throw std::logic_error("BinnedMetric: the regather missed a bin");
       }
     }
-    for (const GatheredRows& g : rows_.gathered.parts) {
-      for (std::size_t i = 0; i < g.values.size(); ++i) {
-        const std::size_t b = g.slots[i] >> 1;
-        if (take[b] == 0) continue;
-        Opened& o = opened_[static_cast<std::size_t>(slot_[b])];
-        o.values.push_back(g.values[i]);
-        o.included.push_back(static_cast<std::uint8_t>(g.slots[i] & 1U));
+    for (const GatheredBins* source : {&rows_.gathered, static_cast<const GatheredBins*>(&again)}) {
+      for (const GatheredRows& g : source->parts) {
+        for (std::size_t i = 0; i < g.values.size(); ++i) {
+          const std::size_t b = g.slots[i] >> 1;
+          // A bin the scan gathered is taken from the scan's rows only.
+          if (take[b] == 0 || (source == &again && rows_.gathered.has(b))) continue;
+          Opened& o = opened_[static_cast<std::size_t>(slot_[b])];
+          o.values.push_back(g.values[i]);
+          o.included.push_back(static_cast<std::uint8_t>(g.slots[i] & 1U));
+        }
       }
     }
     return;
@@ -370,9 +389,8 @@ void BinnedMetric::open(std::size_t bin) {
   // One pass over the rows, cut into a part per core; the parts' values are appended
   // in part order (the order inside a bin does not change any result anyway).
   const std::size_t n = rows_.flags.size();
-  const unsigned hw = std::max(1U, std::thread::hardware_concurrency());
   const std::size_t parts =
-      std::clamp<std::size_t>(threads_ > 0 ? static_cast<std::size_t>(threads_) : hw, 1,
+      std::clamp<std::size_t>(executor_ != nullptr ? static_cast<std::size_t>(executor_->threads()) : 1, 1,
                               std::max<std::size_t>(1, n / (std::size_t{1} << 16)));
   std::vector<std::vector<Opened>> found(parts, std::vector<Opened>(todo.size()));
   const std::size_t first_slot = opened_.size() - todo.size();
@@ -400,7 +418,11 @@ void BinnedMetric::open(std::size_t bin) {
       }
     }
   };
-  run_parallel(parts, gather);
+  if (executor_ != nullptr) {
+    executor_->parallel_for(parts, gather);
+  } else {
+    for (std::size_t part = 0; part < parts; ++part) gather(part);
+  }
   for (std::size_t i = 0; i < todo.size(); ++i) {
     Opened& o = opened_[first_slot + i];
     for (const auto& part : found) {

@@ -11,12 +11,14 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "engine/exec/executor.hpp"
 #include "engine/screen/evaluation.hpp"
 
 namespace mountscreen::screen {
@@ -59,13 +61,11 @@ double included_percentile(const RuleSetRows& rows, double p);
 // bucket that holds rank k: a few linear passes without copying every value.
 std::pair<double, double> select_metric(const RuleSetRows& rows, std::uint8_t need, std::size_t k);
 
-// Raised by BinnedMetric over rows evaluated without kept rows (EvaluateOptions::keep_rows)
-// when a result needs a bin the scan did not gather: the first batch misled the chooser
-// (rows sorted by the metric, say). The caller evaluates again, keeping the rows.
-class GatherMiss : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+// Over rows evaluated without kept rows (EvaluateOptions::keep_rows), the valid rows of
+// the given bins (ascending), read again from the data: for a result that needs a bin
+// the scan did not gather (the first batch misled the chooser: rows sorted by the
+// metric, say). The rows come back with the same bin scale.
+using Regather = std::function<GatheredBins(const std::vector<std::size_t>& bins)>;
 
 // The rows counted in bins: valid (= total), included and excluded.
 Counts binned_counts(const MetricBins& bins);
@@ -84,15 +84,18 @@ KeyRange estimate_rank_keys(const MetricBins& sample, std::uint8_t need, double 
 // above exactly, whatever the bins' scale.
 class BinnedMetric {
  public:
-  // `rows` must hold built bins (else std::logic_error) and outlive this; `threads`
-  // cut each gathering pass (0: every core; the results do not depend on it). Over rows
-  // evaluated without kept rows only the gathered bins (and empty ones) can be opened;
-  // any other throws GatherMiss.
+  // `rows` must hold built bins (else std::logic_error) and outlive this; each
+  // gathering pass is cut into parts run on `executor` (not owned; null: the caller's
+  // thread; the results do not depend on it). Over rows evaluated without kept rows,
+  // a bin the scan did not gather is read again through `regather` (std::logic_error
+  // without one); regathers() counts those extra reads.
   // Memory: the opened bins' values, a few hundred to a few thousand per bin for a
   // scale that spans the data; all of them in the worst case (every row in one bin).
-  explicit BinnedMetric(const RuleSetRows& rows, int threads = 0);
+  explicit BinnedMetric(const RuleSetRows& rows, exec::Executor* executor = nullptr,
+                        Regather regather = {});
 
   [[nodiscard]] Counts counts() const { return counts_; }
+  [[nodiscard]] int regathers() const { return regathers_; }
   // Announce a select(need, k) or an at(t) to come: their bins join the next pass.
   void want_select(std::uint8_t need, std::size_t k);
   void want_at(double t);
@@ -127,7 +130,9 @@ class BinnedMetric {
 
   const RuleSetRows& rows_;
   const MetricBins& bins_;
-  int threads_;
+  exec::Executor* executor_;
+  Regather regather_;
+  int regathers_ = 0;
   Counts counts_;
   std::vector<std::size_t> wanted_;
   std::vector<std::int32_t> slot_;  // per bin: its index in opened_, or -1

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/expr/reference.hpp"
-#include "engine/io/output_file.hpp"
+#include "engine/io/atomic_file.hpp"
 #include "engine/io/parquet/writer.hpp"
 #include "grammar/parser.hpp"
 
@@ -78,6 +78,25 @@ std::vector<std::vector<KeyRange>> threshold_ranges(const std::vector<MetricBins
   return ranges;
 }
 
+// Reads the valid rows of `bins` of one rule set's metric again (a scan keeping only
+// those), for the bins the first scan did not gather.
+Regather regather_bins(const expr::RuleSet& set, const Dataset& data, const ScreenOptions& options) {
+  if (options.keep_rows || options.per_row_detail) return {};
+  return [&set, &data, executor = options.executor](const std::vector<std::size_t>& bins) {
+    EvaluateOptions eo;
+    eo.executor = executor;
+    eo.metric_bins = true;
+    eo.keep_rows = false;
+    eo.gather = [&](const std::vector<MetricBins>& first) {
+      std::vector<KeyRange> ranges;
+      for (const std::size_t b : bins) ranges.push_back(first.front().scale.keys_of(b));
+      return std::vector<std::vector<KeyRange>>{ranges};
+    };
+    std::vector<RuleSetRows> again = evaluate({&set}, data, eo);
+    return std::move(again.front().gathered);
+  };
+}
+
 // One evaluation of the rule sets and the report from it.
 ScreenRun screen_pass(const std::vector<const expr::RuleSet*>& sets, const Dataset& data,
                       const LimitSpec& limit, const ScreenOptions& options) {
@@ -85,6 +104,7 @@ ScreenRun screen_pass(const std::vector<const expr::RuleSet*>& sets, const Datas
   if (limit.reference != nullptr) all.push_back(limit.reference);
   EvaluateOptions eo;
   eo.per_row_detail = options.per_row_detail;
+  eo.executor = options.executor;
   ScanStats scan;
   eo.stats = &scan;
   eo.metric_bins = true;
@@ -99,7 +119,9 @@ ScreenRun screen_pass(const std::vector<const expr::RuleSet*>& sets, const Datas
   // Every threshold from the bins counted during evaluation: the ranks to select are
   // announced first, so each rule set's rows are passed over once for all of them.
   std::vector<BinnedMetric> binned;
-  for (const RuleSetRows& r : rows) binned.emplace_back(r);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    binned.emplace_back(rows[i], options.executor, regather_bins(*all[i], data, options));
+  }
   BinnedMetric* limit_from = nullptr;  // whose included values the limit is a percentile of
   if (!limit.value) limit_from = limit.reference != nullptr ? &binned.back() : &binned.front();
   if (limit_from != nullptr) limit_from->want_included_percentile(limit.percentile);
@@ -128,6 +150,7 @@ ScreenRun screen_pass(const std::vector<const expr::RuleSet*>& sets, const Datas
     r.limit = binned[i].at(run.report.limit);
     run.report.rule_sets.push_back(std::move(r));
   }
+  for (const BinnedMetric& b : binned) run.report.passes += b.regathers();
   if (limit.reference != nullptr) rows.pop_back();
   run.rows = std::move(rows);
   return run;
@@ -137,18 +160,6 @@ ScreenRun screen_pass(const std::vector<const expr::RuleSet*>& sets, const Datas
 
 ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const Dataset& data,
                      const LimitSpec& limit, const ScreenOptions& options) {
-  if (!options.keep_rows && !options.per_row_detail) {
-    try {
-      return screen_pass(sets, data, limit, options);
-    } catch (const GatherMiss&) {
-      // The first batch was no fair sample of the metric: once more, keeping every row.
-    }
-    ScreenOptions keep = options;
-    keep.keep_rows = true;
-    ScreenRun run = screen_pass(sets, data, limit, keep);
-    run.report.passes = 2;
-    return run;
-  }
   return screen_pass(sets, data, limit, options);
 }
 

@@ -49,8 +49,9 @@ struct ScreenReport {
   std::string limit_source;  // how the limit was obtained, in words
   std::vector<RuleSetReport> rule_sets;
   ScanStats scan;  // what the pass over the data read
-  // Passes over the data: 1, or 2 when a scan that kept no rows gathered the wrong bins
-  // (the first row group was no fair sample: rows sorted by the metric, say).
+  // Passes over the data: 1, plus one for each rule set whose scan, keeping no rows,
+  // did not gather a bin a threshold needed and read that bin again (the first row
+  // group was no fair sample: rows sorted by the metric, say).
   int passes = 1;
 };
 
@@ -66,6 +67,7 @@ struct ScreenOptions {
   // Every row's metric and flags in ScreenRun::rows (for --report, --explain). Without
   // them the report is the same; the scan keeps only the rows near the thresholds.
   bool keep_rows = true;
+  exec::Executor* executor = nullptr;  // runs the scan and the thresholds (not owned; null: the caller's thread)
 };
 
 // Evaluates `sets` (and the limit's reference) over `data`. The default limit is the

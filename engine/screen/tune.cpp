@@ -11,7 +11,7 @@
 #include <set>
 
 #include "engine/diag/suggest.hpp"
-#include "engine/io/output_file.hpp"
+#include "engine/io/atomic_file.hpp"
 #include "engine/expr/reference.hpp"
 #include "grammar/parser.hpp"
 
@@ -130,14 +130,20 @@ int additive_requirement(const grammar::RuleFile& f, const std::string& q) {
   return found;
 }
 
+EvaluateOptions scan_options(const TuneSpec& spec) {
+  EvaluateOptions o;
+  o.executor = spec.executor;
+  return o;
+}
+
 struct Verified {
   std::int64_t included = 0;
   double rpi = 0.0;
 };
 
-Verified verify(const grammar::RuleFile& f, const Dataset& data, std::map<std::string, double> ov, double limit) {
+Verified verify(const TuneSpec& spec, const grammar::RuleFile& f, const Dataset& data, std::map<std::string, double> ov, double limit) {
   const expr::RuleSet rs = bind_at(f, data, ov);
-  const auto rows = evaluate({&rs}, data);
+  const auto rows = evaluate({&rs}, data, scan_options(spec));
   return {count(rows[0]).included, at_threshold(rows[0], limit).rpi};
 }
 
@@ -156,7 +162,7 @@ Solved solve_exact(const TuneSpec& spec, const grammar::RuleFile& f, const Datas
   const expr::RuleSet r1 = bind_at(f, data, ov);
   expr::RuleSet others = r0;
   others.requirements.erase(others.requirements.begin() + req);
-  const auto rows = evaluate({&r0, &others}, data);
+  const auto rows = evaluate({&r0, &others}, data, scan_options(spec));
 
   // Margins of the q requirement at q = 0 and q = 1, row by row.
   std::vector<double> m0, m1;
@@ -267,7 +273,7 @@ Solved solve_search(const TuneSpec& spec, const grammar::RuleFile& f, const Data
                     std::map<std::string, double> ov, double q0, double limit) {
   auto at = [&](double q) {
     ov[spec.param] = q;
-    return verify(f, data, ov, limit);
+    return verify(spec, f, data, ov, limit);
   };
   Solved out;
   if (spec.goal.kind == TuneGoal::Kind::min_rpi) {
@@ -366,7 +372,7 @@ TuneResult tune(const TuneSpec& spec, const Dataset& data) {
   {
     std::vector<const expr::RuleSet*> sets = {&base};
     if (spec.limit.reference) sets.push_back(spec.limit.reference);
-    const auto rows = evaluate(sets, data);
+    const auto rows = evaluate(sets, data, scan_options(spec));
     limit = limit_threshold(spec.limit, spec.limit.reference ? &rows[1] : nullptr, rows[0], &source);
   }
 
@@ -377,7 +383,7 @@ TuneResult tune(const TuneSpec& spec, const Dataset& data) {
     const Solved s = req >= 0 ? solve_exact(spec, f, data, ov, req, limit) : solve_search(spec, f, data, ov, q0, limit);
     result.method = s.method;
     ov[spec.param] = s.value;
-    const Verified v = verify(f, data, ov, limit);
+    const Verified v = verify(spec, f, data, ov, limit);
     TunePoint p;
     p.params = ov;
     p.lo = s.lo;

@@ -35,6 +35,7 @@ struct TuneSpec {
   std::optional<std::string> scan_param;
   double scan_lo = 0.0, scan_hi = 0.0;
   int scan_steps = 0;
+  exec::Executor* executor = nullptr;  // runs every evaluation (not owned; null: the caller's thread)
 };
 
 struct TunePoint {

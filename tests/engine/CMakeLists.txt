@@ -1,6 +1,8 @@
 add_library(mountscreen_test_support INTERFACE)
 target_include_directories(mountscreen_test_support INTERFACE ${PROJECT_SOURCE_DIR})
 
+mountscreen_add_test(executor_test SOURCES exec/executor_test.cpp LIBS mountscreen_exec)
+
 mountscreen_add_test(diagnostic_test SOURCES diag/diagnostic_test.cpp LIBS mountscreen_diag)
 mountscreen_add_test(suggest_test SOURCES diag/suggest_test.cpp LIBS mountscreen_diag)
 
@@ -49,7 +51,6 @@ mountscreen_add_test(evaluation_test SOURCES screen/evaluation_test.cpp LIBS mou
 mountscreen_add_test(metrics_test SOURCES screen/metrics_test.cpp LIBS mountscreen_screen)
 mountscreen_add_test(screening_test SOURCES screen/screening_test.cpp LIBS mountscreen_screen mountscreen_test_support)
 mountscreen_add_test(metric_bins_test SOURCES screen/metric_bins_test.cpp LIBS mountscreen_screen)
-mountscreen_add_test(worker_pool_test SOURCES screen/worker_pool_test.cpp LIBS mountscreen_screen)
 mountscreen_add_test(screen_command_test SOURCES cli/screen_command_test.cpp
   LIBS mountscreen_io mountscreen_test_support nlohmann_json::nlohmann_json LABELS cli RUNS_SCREEN)
 mountscreen_add_test(golden_rules_test SOURCES screen/golden_rules_test.cpp LIBS mountscreen_screen mountscreen_test_support)

@@ -1233,12 +1233,14 @@ void ParquetReader::read_row_groups(std::size_t first,
     for (std::size_t c = 0; c < per_group[k].size(); ++c) work_items.emplace_back(k, c);
   }
   const std::size_t items = work_items.size();
-  const unsigned threads = static_cast<unsigned>(
-      std::max<std::size_t>(1, std::min<std::size_t>(impl_->options.threads, items)));
+  exec::Executor* executor = impl_->options.executor;
+  const std::size_t threads = std::max<std::size_t>(
+      1, std::min<std::size_t>(executor != nullptr ? executor->threads() : 1, items));
   reserve_workers(threads);
   std::vector<std::exception_ptr> errors(items);
   std::atomic<std::size_t> next{0};
-  const auto work = [&](unsigned t) {
+  // Task t decodes with worker t's scratch; items are handed out in file order.
+  const auto work = [&](std::size_t t) {
     for (std::size_t i = next++; i < items; i = next++) {
       try {
         const auto [k, c] = work_items[i];
@@ -1251,10 +1253,7 @@ void ParquetReader::read_row_groups(std::size_t first,
   if (threads == 1) {
     work(0);
   } else {
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
-    work(0);
-    for (std::thread& th : pool) th.join();
+    executor->parallel_for(threads, work);
   }
   // The first failing chunk in file order decides the error, whatever the timing.
   for (const std::exception_ptr& e : errors) {

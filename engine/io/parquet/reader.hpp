@@ -30,6 +30,8 @@
 #include <variant>
 #include <vector>
 
+#include "engine/exec/executor.hpp"
+#include "engine/exec/executor.hpp"
 #include "engine/io/table.hpp"
 
 namespace mountscreen::io::parquet {
@@ -39,8 +41,9 @@ struct FileMetaData;
 struct ReaderOptions {
   // Upper limit on the decoded size of one column chunk (values + validity), bytes.
   std::uint64_t max_chunk_bytes = std::uint64_t{4} << 30;
-  // Threads that decode column chunks side by side (1 = only the caller's).
-  unsigned threads = 1;
+  // Decodes the column chunks of read_row_groups side by side on its threads; null:
+  // only on the caller's. Not owned: it must outlive the reader.
+  exec::Executor* executor = nullptr;
 };
 
 // One statistic value: bool, int64 (INT32/INT64; UINT_* as stored bits), double
@@ -145,7 +148,7 @@ class ParquetReader {
   // page faults, when the row groups are of similar size): the streaming loop's form.
   void read_row_group(std::size_t group, std::span<const std::size_t> columns, Table& out) const;
   // Row groups [first, first + count) at once into out[0..count), reusing their
-  // storage; with ReaderOptions::threads > 1 the (row group, column) chunks are
+  // storage; with ReaderOptions::executor the (row group, column) chunks are
   // decoded side by side, so even a few columns keep every thread busy. Memory: the
   // `count` row groups.
   void read_row_groups(std::size_t first, std::size_t count, std::span<const std::size_t> columns,

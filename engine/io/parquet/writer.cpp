@@ -6,7 +6,6 @@
 #include <sys/uio.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
 #include <climits>
 #include <cstdio>
@@ -14,10 +13,11 @@
 #include <exception>
 #include <stdexcept>
 #include <string_view>
-#include <thread>
+#include <optional>
 #include <unordered_map>
 
 #include "engine/diag/diagnostic.hpp"
+#include "engine/io/atomic_file.hpp"
 #include "engine/io/parquet/codec.hpp"
 #include "engine/io/parquet/column_statistics.hpp"
 #include "engine/io/parquet/encoding.hpp"
@@ -27,14 +27,6 @@
 namespace mountscreen::io::parquet {
 
 namespace {
-
-[[noreturn]] void write_fail(const std::string& path, const std::string& what) {
-  Diagnostic d;
-  d.code = "parquet-write-failed";
-  d.span.file = path;
-  d.message = what;
-  throw InputError(std::move(d));
-}
 
 Codec codec_of(Compression c) {
   switch (c) {
@@ -336,12 +328,14 @@ struct ChunkScratch {
 };
 
 constexpr std::size_t kDirectWriteBytes = 64 * 1024;
+constexpr std::size_t kBufferBytes = std::size_t{1} << 20;
 
 struct ParquetWriter::Impl {
-  std::string path, tmp_path;
+  std::string path;
   std::vector<ColumnDescriptor> schema;
   WriterOptions options;
-  std::FILE* out = nullptr;
+  std::optional<AtomicFile> file;  // until closed or discarded
+  std::string buffer;               // small writes, gathered
   std::uint64_t offset = 0;
   std::uint64_t written_back = 0;  // bytes handed to start_writeback()
   Table pending;                   // rows from write(), not yet encoded
@@ -360,22 +354,19 @@ struct ParquetWriter::Impl {
     if (bytes.empty()) return;
     offset += bytes.size();
     // Column chunks are large: hand them to the kernel directly rather than copy
-    // them through the stdio buffer first.
+    // them through the buffer first.
     if (bytes.size() >= kDirectWriteBytes) {
-      if (std::fflush(out) != 0)
-        write_fail(path, fmt::format("cannot write: {}", std::strerror(errno)));
-      const int fd = ::fileno(out);
-      while (!bytes.empty()) {
-        const ssize_t n = ::write(fd, bytes.data(), bytes.size());
-        if (n < 0 && errno == EINTR) continue;
-        if (n <= 0) write_fail(path, fmt::format("cannot write: {}", std::strerror(errno)));
-        bytes.remove_prefix(static_cast<std::size_t>(n));
-      }
+      flush_buffer();
+      file->write(bytes);
       return;
     }
-    if (std::fwrite(bytes.data(), 1, bytes.size(), out) != bytes.size()) {
-      write_fail(path, fmt::format("cannot write: {}", std::strerror(errno)));
-    }
+    buffer.append(bytes);
+    if (buffer.size() >= kBufferBytes) flush_buffer();
+  }
+
+  void flush_buffer() {
+    file->write(buffer);
+    buffer.clear();
   }
 
   void add_metadata(std::string key, std::string value) {
@@ -430,9 +421,9 @@ struct ParquetWriter::Impl {
   // fsync in close() then waits for the last row group only, not for the whole file
   // (hundreds of MB for a large `screen generate`). Advisory; close() reports errors.
   void start_writeback() {
-    if (std::fflush(out) != 0) return;
+    flush_buffer();
 #ifdef __linux__
-    ::sync_file_range(::fileno(out), static_cast<off_t>(written_back),
+    ::sync_file_range(file->fd(), static_cast<off_t>(written_back),
                       static_cast<off_t>(offset - written_back), SYNC_FILE_RANGE_WRITE);
 #endif
     written_back = offset;
@@ -443,11 +434,9 @@ struct ParquetWriter::Impl {
     RowGroup g;
     g.num_rows = static_cast<std::int64_t>(pending.num_rows);
     const std::size_t n = pending.columns.size();
-    const unsigned threads =
-        std::max(1u, std::min<unsigned>(options.threads, static_cast<unsigned>(n)));
     // One thread: encode and write chunk by chunk. Several: encode the whole row
     // group side by side, then write the chunks in order.
-    if (threads == 1) {
+    if (options.executor == nullptr || options.executor->threads() == 1 || n == 1) {
       scratch.resize(1);
       for (const Column& c : pending.columns) {
         ColumnChunk cc = write_chunk(c, pending.num_rows, scratch[0]);
@@ -456,24 +445,9 @@ struct ParquetWriter::Impl {
     } else {
       scratch.resize(n);
       std::vector<ColumnChunk> chunks(n);
-      std::vector<std::exception_ptr> errors(n);
-      std::atomic<std::size_t> next{0};
-      const auto work = [&] {
-        for (std::size_t k = next++; k < n; k = next++) {
-          try {
-            chunks[k] = write_chunk(pending.columns[k], pending.num_rows, scratch[k]);
-          } catch (...) {
-            errors[k] = std::current_exception();
-          }
-        }
-      };
-      std::vector<std::thread> pool;
-      for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-      work();
-      for (std::thread& th : pool) th.join();
-      for (const std::exception_ptr& e : errors) {
-        if (e) std::rethrow_exception(e);
-      }
+      options.executor->parallel_for(n, [&](std::size_t k) {
+        chunks[k] = write_chunk(pending.columns[k], pending.num_rows, scratch[k]);
+      });
       for (std::size_t k = 0; k < n; ++k) emit(chunks[k], scratch[k].out, g);
     }
     end_group(g);
@@ -518,16 +492,15 @@ struct ParquetWriter::Impl {
       total += p.size();
     }
     if (total == 0) return;
-    if (std::fflush(out) != 0)
-      write_fail(path, fmt::format("cannot write: {}", std::strerror(errno)));
+    flush_buffer();
     offset += total;
-    const int fd = ::fileno(out);
+    const int fd = file->fd();
     std::size_t first = 0;
     while (first < iov.size()) {
       const int count = static_cast<int>(std::min<std::size_t>(iov.size() - first, IOV_MAX));
       const ssize_t n = ::writev(fd, iov.data() + first, count);
       if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) write_fail(path, fmt::format("cannot write: {}", std::strerror(errno)));
+      if (n <= 0) file->fail(std::strerror(n < 0 ? errno : ENOSPC));
       // Skip what was written, possibly part of an iovec.
       auto left = static_cast<std::size_t>(n);
       while (left > 0 && left >= iov[first].iov_len) left -= iov[first++].iov_len;
@@ -550,13 +523,7 @@ struct ParquetWriter::Impl {
     flush_encoded();
   }
 
-  void discard() {
-    if (out) {
-      std::fclose(out);
-      out = nullptr;
-    }
-    if (!tmp_path.empty()) ::unlink(tmp_path.c_str());
-  }
+  void discard() { file.reset(); }
 };
 
 ParquetWriter::ParquetWriter(std::string path, std::vector<ColumnDescriptor> schema,
@@ -577,20 +544,8 @@ ParquetWriter::ParquetWriter(std::string path, std::vector<ColumnDescriptor> sch
       throw InputError(std::move(diag));
     }
   }
-  std::string templ = w.path + ".tmp-XXXXXX";
-  const int fd = ::mkstemp(templ.data());
-  if (fd < 0)
-    write_fail(w.path,
-               fmt::format("cannot create a file beside the target: {}", std::strerror(errno)));
-  ::fchmod(fd, 0644);
-  w.tmp_path = templ;
-  w.out = ::fdopen(fd, "wb");
-  if (!w.out) {
-    ::close(fd);
-    w.discard();
-    write_fail(w.path, "cannot open the temporary file");
-  }
-  std::setvbuf(w.out, nullptr, _IOFBF, 1 << 20);
+  w.file.emplace(w.path);
+  w.buffer.reserve(kBufferBytes);
   w.put("PAR1");
   for (const ColumnDescriptor& d : w.schema) {
     w.pending.columns.push_back(Column{d, make_values(d.value_type), {}});
@@ -696,17 +651,9 @@ void ParquetWriter::close() {
     const auto len = static_cast<std::uint32_t>(cw.bytes().size());
     w.put(std::string_view(reinterpret_cast<const char*>(&len), 4));
     w.put("PAR1");
-    if (std::fflush(w.out) != 0 || ::fsync(::fileno(w.out)) != 0) {
-      write_fail(w.path, fmt::format("cannot write: {}", std::strerror(errno)));
-    }
-    std::FILE* f = w.out;
-    w.out = nullptr;
-    if (std::fclose(f) != 0)
-      write_fail(w.path, fmt::format("cannot write: {}", std::strerror(errno)));
-    if (std::rename(w.tmp_path.c_str(), w.path.c_str()) != 0) {
-      write_fail(w.path, fmt::format("cannot rename the finished file into place: {}",
-                                     std::strerror(errno)));
-    }
+    w.flush_buffer();
+    w.file->commit();
+    w.file.reset();
     w.closed = true;
   } catch (...) {
     w.discard();

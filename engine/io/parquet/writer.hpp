@@ -16,7 +16,7 @@
 // metadata `mountscreen.float_statistics` = `nan-free` saying so, and the footer
 // declares type-defined column order so that readers may use them.
 //
-// Output is atomic: bytes go to a temporary file beside the target ("OUT.tmp-XXXXXX")
+// Output is atomic (engine/io/atomic_file.hpp): bytes go to a temporary file beside the target
 // which `close()` renames over the target; if `close()` is never reached (an
 // exception, a destructor during unwinding) the temporary file is removed and the
 // target is left as it was.
@@ -29,6 +29,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/exec/executor.hpp"
 #include "engine/io/parquet/column_statistics.hpp"
 #include "engine/io/table.hpp"
 
@@ -42,9 +43,10 @@ struct WriterOptions {
   std::size_t row_group_rows = 128 * 1024;
   std::size_t page_bytes = 1 << 20;  // target uncompressed size of one data page
   bool dictionary_strings = true;
-  // Threads that encode and compress the column chunks of a row group side by side;
-  // chunks are still written in column order, so the file does not depend on it.
-  unsigned threads = 1;
+  // Encodes and compresses the column chunks of a row group side by side on its
+  // threads (null: on the caller's only); chunks are still written in column order, so
+  // the file does not depend on it. Not owned: it must outlive the writer.
+  exec::Executor* executor = nullptr;
   // Written as given, except kFloatStatisticsKey, which the writer sets itself.
   std::vector<std::pair<std::string, std::string>> key_value_metadata;
 };

@@ -1,3 +1,4 @@
+#include "engine/exec/executor.hpp"
 #include "engine/generate/generator.hpp"
 
 #include <gtest/gtest.h>
@@ -54,13 +55,16 @@ TEST(Generate, ByteIdenticalForAnyThreadCount) {
   TempDir tmp;
   for (const std::size_t chunk : {std::size_t{4096}, std::size_t{333}}) {
     Options a;
-    a.threads = 1;
+    exec::Executor a_executor(1);
+    a.executor = &a_executor;
     a.row_group_rows = 1000;
     a.chunk_rows = chunk;  // 333: four chunks of 250 rows per row group
     Options b = a;
-    b.threads = 2;
+    exec::Executor b_executor(2);
+    b.executor = &b_executor;
     Options c = a;
-    c.threads = 3;
+    exec::Executor c_executor(3);
+    c.executor = &c_executor;
     generate(s, s.sampling, tmp / "a.parquet", a);
     generate(s, s.sampling, tmp / "b.parquet", b);
     generate(s, s.sampling, tmp / "c.parquet", c);

@@ -1,3 +1,4 @@
+#include "engine/exec/executor.hpp"
 #include "engine/screen/evaluation.hpp"
 
 #include <gtest/gtest.h>
@@ -155,7 +156,8 @@ TEST(Evaluation, RowGroupStatisticsSkipWorkWithoutChangingResults) {
 
   EvaluateOptions plain;
   plain.use_statistics = false;
-  plain.threads = 1;
+  exec::Executor plain_executor(1);
+  plain.executor = &plain_executor;
   ScanStats plain_scan;
   plain.stats = &plain_scan;
   const auto want = evaluate({&one, &two}, data, plain);
@@ -163,7 +165,8 @@ TEST(Evaluation, RowGroupStatisticsSkipWorkWithoutChangingResults) {
 
   for (const int threads : {1, 2}) {
     EvaluateOptions with;
-    with.threads = threads;
+    exec::Executor with_executor(threads);
+    with.executor = &with_executor;
     ScanStats scan;
     with.stats = &scan;
     const auto got = evaluate({&one, &two}, data, with);
@@ -205,7 +208,8 @@ TEST(Evaluation, ResultsDoNotDependOnThreadsWhateverTheBinScale) {
       write_text(dir.string(), "z.req", "metric z\nrequire lo: x >= 20 or y > 0.9\n"), data);
   for (const expr::RuleSet* rules : {&by_vdv, &by_z}) {
     EvaluateOptions one;
-    one.threads = 1;
+    exec::Executor one_executor(1);
+    one.executor = &one_executor;
     one.metric_bins = true;
     one.per_row_detail = true;
     const auto want = evaluate({rules}, data, one);
@@ -220,7 +224,8 @@ TEST(Evaluation, ResultsDoNotDependOnThreadsWhateverTheBinScale) {
     EXPECT_EQ(ex_bins, c.excluded);
     for (const int threads : {2, 3, 4, 9, 16}) {
       EvaluateOptions many = one;
-      many.threads = threads;
+      exec::Executor many_executor(threads);
+      many.executor = &many_executor;
       const auto got = evaluate({rules}, data, many);
       EXPECT_TRUE(same_rows(got[0], want[0])) << rules->path << ", " << threads << " threads";
       EXPECT_TRUE(same_bins(got[0].bins, want[0].bins))
@@ -246,13 +251,15 @@ TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
       write_text(dir.string(), "z.req", "metric z\nrequire lo: x >= 20 or y > 0.9\n"), data);
   EvaluateOptions kept;
   kept.metric_bins = true;
-  kept.threads = 1;
+  exec::Executor kept_executor(1);
+  kept.executor = &kept_executor;
   const auto want = evaluate({&by_vdv, &by_z}, data, kept);
   for (const int threads : {1, 2, 3, 9}) {
     int calls = 0;
     std::vector<std::vector<KeyRange>> chosen;
     EvaluateOptions gather = kept;
-    gather.threads = threads;
+    exec::Executor gather_executor(threads);
+    gather.executor = &gather_executor;
     gather.keep_rows = false;
     gather.gather = [&](const std::vector<MetricBins>& first) {
       ++calls;
@@ -308,7 +315,8 @@ TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
   // A failing chooser stops the scan with its error; options that cannot work are refused.
   for (const int threads : {1, 2}) {
     EvaluateOptions bad = kept;
-    bad.threads = threads;
+    exec::Executor bad_executor(threads);
+    bad.executor = &bad_executor;
     bad.keep_rows = false;
     bad.gather = [](const std::vector<MetricBins>&) -> std::vector<std::vector<KeyRange>> {
       throw std::runtime_error("chooser failed");
@@ -354,7 +362,8 @@ TEST(Evaluation, TheFirstDamagedChunkInFileOrderDecidesTheError) {
       write_text(dir.string(), "r.req", "require a: x <= 35\nrequire b: y < 0.7\n"), data);
   for (const int threads : {1, 2, 3, 8}) {
     EvaluateOptions o;
-    o.threads = threads;
+    exec::Executor o_executor(threads);
+    o.executor = &o_executor;
     o.use_statistics = false;  // read every chunk
     try {
       (void)evaluate({&rules}, data, o);

@@ -1,3 +1,4 @@
+#include "engine/exec/executor.hpp"
 #include "engine/screen/metrics.hpp"
 
 #include <gtest/gtest.h>
@@ -165,7 +166,8 @@ TEST(BinnedMetric, EqualsTheSortedOrderStatisticsAndDirectCountsForAnyScale) {
         const std::string where = "trial " + std::to_string(trial) + " shift " +
                                   std::to_string(scale.shift) +
                                   (source == &g ? " gathered" : " kept");
-        BinnedMetric b(*source, 1 + trial % 2);
+        exec::Executor executor(1 + trial % 2);
+        BinnedMetric b(*source, &executor);
         const Counts want = count(r);
         EXPECT_EQ(b.counts().total, want.total) << where;
         EXPECT_EQ(b.counts().valid, want.valid) << where;
@@ -201,16 +203,38 @@ TEST(BinnedMetric, EqualsTheSortedOrderStatisticsAndDirectCountsForAnyScale) {
           ASSERT_EQ(so.at.at_i, direct.at.at_i) << where;
         }
       }
-      // Nothing gathered: an answer that needs a bin with rows is a GatherMiss, one that
-      // needs none is not.
+      // Nothing gathered and no way to read a bin again: an answer that needs a bin
+      // with rows is a logic error, one that needs none is not.
       RuleSetRows none = g;
       none.gathered = {};
       none.gathered.taken.assign(kMetricBins + 1, 0);
       BinnedMetric b(none);
       if (count(r).valid > 0) {
-        EXPECT_THROW(b.select(kValid, 0), GatherMiss);
+        EXPECT_THROW(b.select(kValid, 0), std::logic_error);
       }
       EXPECT_NO_THROW(b.at(std::nan("")));
+      // With a regather (here from the kept rows, as a second scan would give them)
+      // every answer equals the direct one, in one extra read per opening.
+      std::vector<std::vector<std::size_t>> asked;
+      BinnedMetric again(none, nullptr, [&](const std::vector<std::size_t>& bins) {
+        asked.push_back(bins);
+        GatheredBins out;
+        out.taken.assign(kMetricBins + 1, 0);
+        for (const std::size_t bin : bins) out.taken[bin] = 1;
+        gather_rows(scale, r.metric.data(), r.flags.data(), n, slot_spans(out.taken),
+                    out.parts.emplace_back());
+        return out;
+      });
+      again.want_switchover();
+      const Switchover so = again.switchover(), direct = switchover(r);
+      ASSERT_EQ(so.defined, direct.defined) << trial;
+      if (so.defined) {
+        EXPECT_EQ(so.at.threshold, direct.at.threshold) << trial;
+        EXPECT_EQ(so.at.bt, direct.at.bt) << trial;
+        EXPECT_EQ(again.regathers(), 1) << trial;
+        ASSERT_EQ(asked.size(), 1U);
+        EXPECT_TRUE(std::is_sorted(asked[0].begin(), asked[0].end()));
+      }
     }
   }
 }

@@ -86,11 +86,11 @@ TEST(RunScreen, WithoutKeptRowsTheReportIsTheSame) {
   std::filesystem::remove_all(dir);
 }
 
-TEST(RunScreen, AnUnfairFirstRowGroupIsReadAgainKeepingEveryRow) {
+TEST(RunScreen, AnUnfairFirstRowGroupHasItsMissedBinsReadAgain) {
   // Group 0 holds only VDVs of 50-51, all included; the switch-over of the whole data
   // lies far below them (and the percentile of the included well inside): the bins
-  // gathered from the first group's estimate miss, and the second pass must give the
-  // report of a run that kept every row.
+  // gathered from the first group's estimate miss, and the second pass, reading only
+  // the missed bins, must give the report of a run that kept every row.
   const auto dir = fixtures::temp_dir("screen-unfair");
   const Dataset data =
       Dataset::open(write_groups(dir.string() + "/unfair.parquet", 12, 5000, true));

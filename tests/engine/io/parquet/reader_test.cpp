@@ -2,6 +2,7 @@
 // every fixture must reproduce DuckDB's summary and, value by value, the row dumps
 // that DuckDB and hyparquet agree on. Then projection, part directories, statistics
 // and bad input.
+#include "engine/exec/executor.hpp"
 #include "engine/io/parquet/reader.hpp"
 
 #include <gtest/gtest.h>
@@ -274,7 +275,8 @@ TEST(ParquetReader, ThreadsAndBatchingDoNotChangeWhatIsRead) {
   const std::string file = fixture("flat_rowgroups.parquet");
   const auto serial = ParquetReader::open(file);
   ReaderOptions o;
-  o.threads = 3;
+  exec::Executor o_executor(3);
+  o.executor = &o_executor;
   const auto parallel = ParquetReader::open(file, o);
   std::vector<std::size_t> cols(serial.schema().size());
   for (std::size_t i = 0; i < cols.size(); ++i) cols[i] = cols.size() - 1 - i;  // any order

@@ -394,10 +394,13 @@ TEST(ParquetWriter, FailedWriteLeavesNoFile) {
     EXPECT_THROW(w.write(wrong), std::invalid_argument);
   }
   EXPECT_FALSE(std::filesystem::exists(path + "2"));
-  // A directory that does not exist: a diagnostic, not a crash.
-  EXPECT_EQ(
-      test::expect_input_error([&] { write_parquet(dir.file("no/such/dir.parquet"), t); }).code,
-      "parquet-write-failed");
+  // A directory that does not exist: a run failure with a diagnostic, not a crash.
+  try {
+    write_parquet(dir.file("no/such/dir.parquet"), t);
+    ADD_FAILURE() << "no error";
+  } catch (const RunError& e) {
+    EXPECT_EQ(e.diagnostics().items().front().code, "write-failed");
+  }
 }
 
 }  // namespace

@@ -1,0 +1,55 @@
+// The threads a run computes on. One Executor is owned by whoever runs work -- the
+// command line makes one per command, a library user or the Python module its own --
+// and every parallel loop of that run (Parquet reading and writing, generation, the
+// screening scan, the thresholds) asks it for its parallelism. Nothing here is
+// process-wide: no static pool, no CPU pinning, no allocator tuning.
+//
+// Contract of parallel_for(n, fn):
+//   - fn(i) runs exactly once for every i in [0, n) that is started; indices are
+//     started in increasing order, on at most threads() threads at once, the calling
+//     thread being one of them (so threads() == 1 runs everything on the caller, in
+//     order, with no thread created);
+//   - it returns when every started index has ended;
+//   - first-error rule: when fn throws, no index after it is started any more, and
+//     once the started ones have ended the exception of the smallest failing index is
+//     rethrown (every index before it was started and ran to its end);
+//   - a call from inside fn (nested, on any thread of this executor) runs its indices
+//     inline on that thread, in order, with the same error rule: it never deadlocks;
+//   - calls from different outside threads take turns.
+// Tasks may wait for each other only when the work they wait for can be done by
+// whichever task runs: a task must not count on another index running at the same
+// time (with one thread they run one after the other).
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <memory>
+
+namespace mountscreen::exec {
+
+// The CPUs this process may run on: the size of its affinity mask (taskset, cpusets,
+// `mpirun --bind-to core`), lowered to the cgroup's CPU quota when one is set
+// (cgroup v2 cpu.max, or v1 cpu.cfs_quota_us / cpu.cfs_period_us, rounded up). At
+// least 1.
+int available_cpus();
+
+class Executor {
+ public:
+  // threads <= 0: available_cpus(). The threads other than the caller are created on
+  // the first parallel_for that needs them and joined by the destructor.
+  explicit Executor(int threads = 0);
+  ~Executor();
+  Executor(const Executor&) = delete;
+  Executor& operator=(const Executor&) = delete;
+
+  [[nodiscard]] int threads() const noexcept { return threads_; }
+
+  void parallel_for(std::size_t n, const std::function<void(std::size_t)>& fn);
+
+ private:
+  struct Pool;
+  int threads_;
+  std::unique_ptr<Pool> pool_;
+};
+
+}  // namespace mountscreen::exec

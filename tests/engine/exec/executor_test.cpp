@@ -1,0 +1,180 @@
+#include "engine/exec/executor.hpp"
+
+#include <gtest/gtest.h>
+#include <sched.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace mountscreen::exec {
+namespace {
+
+// Waits until `count` tasks have arrived (or 10 s): true when they all did, which
+// proves that many ran at the same time.
+bool meet(std::atomic<std::size_t>& arrived, std::size_t count) {
+  ++arrived;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (arrived.load() < count) {
+    if (std::chrono::steady_clock::now() > until) return false;
+    std::this_thread::yield();
+  }
+  return true;
+}
+
+int affinity_count() {
+  cpu_set_t mask;
+  CPU_ZERO(&mask);
+  EXPECT_EQ(sched_getaffinity(0, sizeof mask, &mask), 0);
+  return CPU_COUNT(&mask);
+}
+
+TEST(Executor, RunsEveryIndexOnceForAnyThreadCount) {
+  for (const int threads : {1, 2, 3, 8}) {
+    Executor ex(threads);
+    EXPECT_EQ(ex.threads(), threads);
+    for (const std::size_t n : {0UL, 1UL, 2UL, 7UL, 1000UL}) {
+      std::vector<std::atomic<int>> runs(n);
+      ex.parallel_for(n, [&](std::size_t i) { ++runs[i]; });
+      for (std::size_t i = 0; i < n; ++i)
+        ASSERT_EQ(runs[i].load(), 1)
+            << "index " << i << " of " << n << ", " << threads << " threads";
+    }
+  }
+}
+
+TEST(Executor, OneThreadRunsOnTheCallerInOrder) {
+  Executor ex(1);
+  std::vector<std::size_t> order;
+  const auto caller = std::this_thread::get_id();
+  bool elsewhere = false;
+  ex.parallel_for(5, [&](std::size_t i) {
+    order.push_back(i);
+    elsewhere |= std::this_thread::get_id() != caller;
+  });
+  EXPECT_EQ(order, (std::vector<std::size_t>{0, 1, 2, 3, 4}));
+  EXPECT_FALSE(elsewhere);
+}
+
+TEST(Executor, TasksRunSideBySideUpToTheThreadCount) {
+  Executor ex(3);
+  std::atomic<std::size_t> arrived{0};
+  std::atomic<bool> all_met{true};
+  std::mutex m;
+  std::set<std::thread::id> ids;
+  ex.parallel_for(3, [&](std::size_t) {
+    {
+      const std::lock_guard lock(m);
+      ids.insert(std::this_thread::get_id());
+    }
+    if (!meet(arrived, 3)) all_met = false;
+  });
+  EXPECT_TRUE(all_met.load());
+  EXPECT_EQ(ids.size(), 3U);
+}
+
+TEST(Executor, RethrowsTheSmallestFailingIndex) {
+  for (const int threads : {1, 2, 4}) {
+    Executor ex(threads);
+    try {
+      ex.parallel_for(50, [&](std::size_t i) {
+        if (i == 3 || i == 7 || i == 40) throw std::runtime_error(std::to_string(i));
+      });
+      ADD_FAILURE() << "no exception with " << threads << " threads";
+    } catch (const std::runtime_error& e) {
+      // Index 3 always starts (indices start in order, none before it fails) and is
+      // the smallest failing index: whatever else failed, its error is the one seen.
+      EXPECT_STREQ(e.what(), "3") << threads << " threads";
+    }
+    // The executor is usable after a failure.
+    std::atomic<int> sum{0};
+    ex.parallel_for(10, [&](std::size_t i) { sum += static_cast<int>(i); });
+    EXPECT_EQ(sum.load(), 45);
+  }
+}
+
+TEST(Executor, StartsNoIndexAfterAFailure) {
+  Executor one(1);
+  std::vector<std::size_t> ran;
+  EXPECT_THROW(one.parallel_for(10,
+                                [&](std::size_t i) {
+                                  ran.push_back(i);
+                                  if (i == 2) throw std::runtime_error("stop");
+                                }),
+               std::runtime_error);
+  EXPECT_EQ(ran, (std::vector<std::size_t>{0, 1, 2}));
+
+  // Several threads: index 0 fails at once, the others take 2 ms each; had every
+  // index started, 1000 of them would have taken a second.
+  Executor ex(2);
+  std::atomic<int> started{0};
+  EXPECT_THROW(ex.parallel_for(1000,
+                               [&](std::size_t i) {
+                                 ++started;
+                                 if (i == 0) throw std::runtime_error("stop");
+                                 std::this_thread::sleep_for(std::chrono::milliseconds(2));
+                               }),
+               std::runtime_error);
+  EXPECT_LT(started.load(), 1000);
+}
+
+TEST(Executor, NestedCallsRunInlineWithoutDeadlock) {
+  Executor ex(2);
+  std::atomic<int> inner{0};
+  std::atomic<bool> nested_elsewhere{false};
+  ex.parallel_for(4, [&](std::size_t) {
+    const auto me = std::this_thread::get_id();
+    ex.parallel_for(8, [&](std::size_t) {
+      ++inner;
+      if (std::this_thread::get_id() != me) nested_elsewhere = true;
+    });
+  });
+  EXPECT_EQ(inner.load(), 32);
+  EXPECT_FALSE(nested_elsewhere.load()) << "a nested call left its thread";
+}
+
+TEST(Executor, CallsFromSeveralThreadsTakeTurns) {
+  Executor ex(3);
+  std::atomic<long> total{0};
+  std::vector<std::thread> callers;
+  for (int c = 0; c < 3; ++c) {
+    callers.emplace_back([&] {
+      for (int k = 0; k < 50; ++k)
+        ex.parallel_for(4, [&](std::size_t i) { total += static_cast<long>(i) + 1; });
+    });
+  }
+  for (std::thread& t : callers) t.join();
+  EXPECT_EQ(total.load(), 3L * 50 * (1 + 2 + 3 + 4));
+}
+
+TEST(Executor, SizedFromTheCpusTheProcessMayUse) {
+  EXPECT_GE(available_cpus(), 1);
+  EXPECT_LE(available_cpus(), affinity_count());
+  EXPECT_EQ(Executor().threads(), available_cpus());
+  EXPECT_EQ(Executor(0).threads(), available_cpus());
+
+  // As under `taskset -c C`: restricted to one CPU, the default executor has one
+  // thread (std::thread::hardware_concurrency() would still count every CPU).
+  cpu_set_t before;
+  CPU_ZERO(&before);
+  ASSERT_EQ(sched_getaffinity(0, sizeof before, &before), 0);
+  int first = 0;
+  while (!CPU_ISSET(first, &before)) ++first;
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(first, &one);
+  ASSERT_EQ(sched_setaffinity(0, sizeof one, &one), 0);
+  const int restricted = available_cpus();
+  const int default_threads = Executor().threads();
+  ASSERT_EQ(sched_setaffinity(0, sizeof before, &before), 0);
+  EXPECT_EQ(restricted, 1);
+  EXPECT_EQ(default_threads, 1);
+}
+
+}  // namespace
+}  // namespace mountscreen::exec
