@@ -67,7 +67,8 @@ struct Accumulator {
     s.kind = kind_of(s.type);
     unsigned_ = is_unsigned(d);
     readable = d.value_type != ValueType::unsupported;
-    if (!readable) s.kind = ColumnSummary::Kind::other;  // counts only, from statistics
+    s.read = readable;
+    if (!readable) s.kind = ColumnSummary::Kind::other;
   }
 
   void add_float(double v) {
@@ -317,12 +318,10 @@ DatasetSummary summarize(const parquet::ParquetReader& r) {
       const parquet::ChunkInfo& info = r.chunk(g, c);
       codecs[c].insert(info.codec);
       encodings[c].insert(info.encodings.begin(), info.encodings.end());
-      if (!acc[c].readable) {
-        // Unreadable columns are counted from the footer's statistics.
-        const std::uint64_t nulls =
-            static_cast<std::uint64_t>(info.statistics.null_count.value_or(0));
-        acc[c].s.null_count += nulls;
-        acc[c].s.count += n - std::min(n, nulls);
+      auto& pairs = acc[c].s.key_value_metadata;
+      for (const auto& kv : info.key_value_metadata) {
+        const std::pair<std::string, std::optional<std::string>> p{kv.key, kv.value};
+        if (std::find(pairs.begin(), pairs.end(), p) == pairs.end()) pairs.push_back(p);
       }
     }
     const Table t = r.read_row_group(g, readable);
@@ -381,7 +380,8 @@ std::string to_json(const DatasetSummary& s) {
   for (std::size_t i = 0; i < s.columns.size(); ++i) {
     const ColumnSummary& c = s.columns[i];
     o += fmt::format("{}\n    {{\"name\": {}, \"count\": {}, \"null_count\": {}", i ? "," : "",
-                     json_quote(c.descriptor.name), c.count, c.null_count);
+                     json_quote(c.descriptor.name), c.read ? std::to_string(c.count) : "null",
+                     c.read ? std::to_string(c.null_count) : "null");
     switch (c.kind) {
       case K::integer:
         o += fmt::format(", \"min\": {}, \"max\": {}, \"sum\": {}", c.min, c.max, c.sum);
@@ -422,6 +422,42 @@ std::string to_json(const DatasetSummary& s) {
   return o;
 }
 
+namespace {
+
+// The counts line of a column that was read: "count N, nulls N" and its kind's figures.
+std::string column_counts(const ColumnSummary& c) {
+  std::string stats = fmt::format("count {}, nulls {}", c.count, c.null_count);
+  const auto bare = [](const std::string& j) {  // integers and sizes without JSON quotes
+    return j.size() >= 2 && j.front() == '"' && j.back() == '"' ? j.substr(1, j.size() - 2) : j;
+  };
+  switch (c.kind) {
+    case ColumnSummary::Kind::floating:
+      stats += fmt::format(", NaN {}, min {}, max {}, sum {}", c.nan_count, c.min, c.max, c.sum);
+      break;
+    case ColumnSummary::Kind::integer:
+      stats += fmt::format(", min {}, max {}, sum {}", bare(c.min), bare(c.max), bare(c.sum));
+      break;
+    case ColumnSummary::Kind::boolean:
+      stats += fmt::format(", true {}", c.true_count);
+      break;
+    case ColumnSummary::Kind::string:
+      stats += fmt::format(", bytes {}", bare(c.sum));
+      break;
+    case ColumnSummary::Kind::other:
+      break;
+  }
+  return stats;
+}
+
+// A metadata value as shown: "(null)" for a key without one, long values cut short.
+std::string metadata_value(const std::optional<std::string>& v) {
+  std::string val = v.value_or("(null)");
+  if (val.size() > 200) val = val.substr(0, 200) + "…";
+  return val;
+}
+
+}  // namespace
+
 std::string to_text(const DatasetSummary& s) {
   std::string o;
   if (s.files.size() == 1) o += fmt::format("file:        {}\n", s.files[0]);
@@ -452,35 +488,15 @@ std::string to_text(const DatasetSummary& s) {
                      c.descriptor.value_type == ValueType::unsupported
                          ? fmt::format("  (not readable: {})", c.descriptor.unsupported_reason)
                          : "");
-    std::string stats = fmt::format("count {}, nulls {}", c.count, c.null_count);
-    const auto bare = [](const std::string& j) {  // integers and sizes without JSON quotes
-      return j.size() >= 2 && j.front() == '"' && j.back() == '"' ? j.substr(1, j.size() - 2) : j;
-    };
-    switch (c.kind) {
-      case ColumnSummary::Kind::floating:
-        stats += fmt::format(", NaN {}, min {}, max {}, sum {}", c.nan_count, c.min, c.max, c.sum);
-        break;
-      case ColumnSummary::Kind::integer:
-        stats += fmt::format(", min {}, max {}, sum {}", bare(c.min), bare(c.max), bare(c.sum));
-        break;
-      case ColumnSummary::Kind::boolean:
-        stats += fmt::format(", true {}", c.true_count);
-        break;
-      case ColumnSummary::Kind::string:
-        stats += fmt::format(", bytes {}", bare(c.sum));
-        break;
-      case ColumnSummary::Kind::other:
-        break;
+    if (c.read) o += fmt::format("  {:<{}}  {}\n", "", w, column_counts(c));
+    for (const auto& [k, v] : c.key_value_metadata) {
+      o += fmt::format("  {:<{}}  metadata: {} = {}\n", "", w, k, metadata_value(v));
     }
-    o += fmt::format("  {:<{}}  {}\n", "", w, stats);
   }
   if (!s.key_value_metadata.empty()) {
     o += "\nkey-value metadata:\n";
-    for (const auto& [k, v] : s.key_value_metadata) {
-      std::string val = v.value_or("(null)");
-      if (val.size() > 200) val = val.substr(0, 200) + "…";
-      o += fmt::format("  {} = {}\n", k, val);
-    }
+    for (const auto& [k, v] : s.key_value_metadata)
+      o += fmt::format("  {} = {}\n", k, metadata_value(v));
   }
   return o;
 }

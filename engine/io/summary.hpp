@@ -26,11 +26,17 @@ struct ColumnSummary {
   ColumnDescriptor descriptor;
   std::string type;  // canonical type name
   enum class Kind { integer, floating, boolean, string, other } kind = Kind::other;
+  // False for a column this reader cannot decode (nested, INT96, …): it is listed,
+  // with its layout, but has no counts (`null` in JSON; none in the text view).
+  bool read = true;
   std::uint64_t count = 0, null_count = 0, nan_count = 0, true_count = 0;
   // JSON text of min, max, sum (or bytes for strings); "null" when absent.
   std::string min = "null", max = "null", sum = "null";
   std::vector<std::string> first_values;  // JSON text, at most three
   std::vector<std::string> codecs, encodings;
+  // The column chunks' own key-value metadata, each distinct pair once, in the order
+  // first met (row group by row group); shown by the text view only.
+  std::vector<std::pair<std::string, std::optional<std::string>>> key_value_metadata;
 };
 
 struct DatasetSummary {

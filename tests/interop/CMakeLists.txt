@@ -26,6 +26,13 @@ add_test(NAME interop.written_files_read_in_duckdb_and_hyparquet
 file(GLOB INTEROP_FIXTURES ${PROJECT_SOURCE_DIR}/tests/data/parquet/*.parquet)
 add_test(NAME interop.converted_fixtures_read_like_the_originals
   COMMAND ${MOUNTSCREEN_NODE} ${INTEROP_DIR}/check-converted.mjs $<TARGET_FILE:screen> ${INTEROP_OUT}/converted ${INTEROP_FIXTURES})
+# The hand-made fixtures (reader_conformance_test.cpp builds them): what inspect says
+# of layouts our writer does not produce, against DuckDB.
+set(INTEROP_HAND_MADE bool_rle v2_empty_values column_chunk_kv)
+list(TRANSFORM INTEROP_HAND_MADE PREPEND ${PROJECT_SOURCE_DIR}/tests/data/parquet/)
+list(TRANSFORM INTEROP_HAND_MADE APPEND .parquet)
+add_test(NAME interop.hand_made_files_inspect_like_duckdb
+  COMMAND ${MOUNTSCREEN_NODE} ${INTEROP_DIR}/check-inspected.mjs $<TARGET_FILE:screen> ${INTEROP_HAND_MADE})
 add_test(NAME interop.screening_matches_duckdb_sql
   COMMAND ${MOUNTSCREEN_NODE} ${INTEROP_DIR}/check-screening.mjs $<TARGET_FILE:screen> ${INTEROP_OUT}/screening
     ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/data/parquet/mc_like_small.parquet)
@@ -37,6 +44,8 @@ set_tests_properties(interop.written_files_read_in_duckdb_and_hyparquet PROPERTI
   FIXTURES_REQUIRED "interop_npm;interop_written" TIMEOUT 300)
 set_tests_properties(interop.converted_fixtures_read_like_the_originals PROPERTIES LABELS interop
   FIXTURES_REQUIRED interop_npm TIMEOUT 600)
+set_tests_properties(interop.hand_made_files_inspect_like_duckdb PROPERTIES LABELS interop
+  FIXTURES_REQUIRED interop_npm TIMEOUT 120)
 set_tests_properties(interop.generated_files_read_in_duckdb_and_hyparquet PROPERTIES LABELS interop
   FIXTURES_REQUIRED interop_npm TIMEOUT 300)
 set_tests_properties(interop.screening_matches_duckdb_sql PROPERTIES LABELS interop

@@ -2,7 +2,8 @@
 // Usage: node check-converted.mjs SCREEN OUTDIR FIXTURE.parquet...
 // Runs `SCREEN convert FIXTURE OUT --compression C` for each codec and checks with
 // DuckDB that OUT holds what FIXTURE holds: the same schema (names, physical types,
-// repetition, converted and logical types), the same row groups, and every value
+// repetition, converted and logical types), the same row groups (but those of no
+// rows, which our writer does not write), and every value
 // equal in order — which implies the same summary, codecs and encodings aside.
 import { execFileSync } from 'node:child_process';
 import fs from 'node:fs';
@@ -29,8 +30,10 @@ for (const fixture of fixtures) {
     if (!problems.length) {
       const schema = await duckSchema(out);
       if (JSON.stringify(schema) !== JSON.stringify(original.schema)) problems.push(`schema differs:\n    ${JSON.stringify(schema)}\n    ${JSON.stringify(original.schema)}`);
+      // Row groups of no rows are not written (docs/parquet.md); the others are kept.
       const groups = await duckRowGroups(out);
-      if (groups.join() !== original.groups.join()) problems.push(`row groups ${groups} != ${original.groups}`);
+      const kept = original.groups.filter((n) => n > 0);
+      if (groups.join() !== kept.join()) problems.push(`row groups ${groups} != ${kept}`);
       const data = await duckRows(out);
       if (data.rows.length !== original.data.rows.length) problems.push(`${data.rows.length} rows != ${original.data.rows.length}`);
       let bad = 0;

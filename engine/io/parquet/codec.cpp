@@ -138,9 +138,22 @@ void lz4_hadoop(std::span<const std::uint8_t> in, std::span<std::uint8_t> out) {
   lz4_raw(in, out);
 }
 
+// Zero compressed bytes are an empty page body, whatever the codec: writers store a
+// page section that has nothing in it as nothing (a v2 page of NULLs only), not as
+// the codec's encoding of nothing, which most decompressors refuse to take.
+bool empty_input(std::span<const std::uint8_t> in, std::span<std::uint8_t> out, int codec) {
+  if (!in.empty()) return false;
+  if (!out.empty()) {
+    throw CodecError(fmt::format("no {} data for the {} bytes the page header says",
+                                 codec_name(codec), out.size()));
+  }
+  return true;
+}
+
 }  // namespace
 
 void decompress(int codec, std::span<const std::uint8_t> in, std::span<std::uint8_t> out) {
+  if (codec_supported(codec) && empty_input(in, out, codec)) return;
   switch (static_cast<Codec>(codec)) {
     case Codec::uncompressed:
       expect_size(in.size(), out.size(), "uncompressed");
@@ -194,7 +207,7 @@ Decompressor::~Decompressor() {
 }
 
 void Decompressor::run(int codec, std::span<const std::uint8_t> in, std::span<std::uint8_t> out) {
-  if (static_cast<Codec>(codec) != Codec::zstd) {
+  if (static_cast<Codec>(codec) != Codec::zstd || in.empty()) {  // (decompress: empty input)
     decompress(codec, in, out);
     return;
   }

@@ -1,7 +1,9 @@
 // Page compression codecs, on top of Debian's libsnappy, zlib, libzstd, liblz4 and
 // libbrotli. Every decompressor writes into a caller-sized buffer and fails (throws
 // CodecError) rather than write past it, or when the data do not decompress to
-// exactly the size the page header declared.
+// exactly the size the page header declared. Zero input bytes are an empty output
+// for every codec (never handed to a library, most of which refuse them), and an
+// error if more than nothing is expected.
 #pragma once
 
 #include <cstdint>

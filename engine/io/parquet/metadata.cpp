@@ -79,14 +79,6 @@ std::string str(CompactReader& r, const FieldHeader& h) {
   r.expect(h, CType::binary);
   return std::string(r.read_binary());
 }
-template <class F>
-void list(CompactReader& r, const FieldHeader& h, CType element, F&& each) {
-  r.expect(h, CType::list);
-  const ListHeader l = r.read_list_header();
-  if (l.size > 0 && l.element != element) r.fail("list of unexpected element type");
-  for (std::uint32_t i = 0; i < l.size; ++i) each();
-}
-
 // A list read into `out`, sized once up front (bounded by the bytes left): the
 // footer of a wide file holds thousands of column chunks, and growing the vector
 // moved each of them several times.
@@ -254,6 +246,20 @@ Statistics read_statistics(CompactReader& r) {
   return s;
 }
 
+KeyValue read_key_value(CompactReader& r) {
+  KeyValue kv;
+  read_struct(r, [&](const FieldHeader& f) {
+    if (f.id == 1)
+      kv.key = str(r, f);
+    else if (f.id == 2)
+      kv.value = str(r, f);
+    else
+      return false;
+    return true;
+  });
+  return kv;
+}
+
 ColumnMetaData read_column_meta(CompactReader& r) {
   ColumnMetaData m;
   read_struct(r, [&](const FieldHeader& h) {
@@ -279,6 +285,9 @@ ColumnMetaData read_column_meta(CompactReader& r) {
         return true;
       case 7:
         m.total_compressed_size = i64(r, h);
+        return true;
+      case 8:
+        list_into(r, h, CType::structure, m.key_value_metadata, [&] { return read_key_value(r); });
         return true;
       case 9:
         m.data_page_offset = i64(r, h);
@@ -380,19 +389,7 @@ FileMetaData parse_file_metadata(CompactReader& r, std::vector<std::vector<Chunk
         });
         return true;
       case 5:
-        list(r, h, CType::structure, [&] {
-          KeyValue kv;
-          read_struct(r, [&](const FieldHeader& f) {
-            if (f.id == 1)
-              kv.key = str(r, f);
-            else if (f.id == 2)
-              kv.value = str(r, f);
-            else
-              return false;
-            return true;
-          });
-          m.key_value_metadata.push_back(std::move(kv));
-        });
+        list_into(r, h, CType::structure, m.key_value_metadata, [&] { return read_key_value(r); });
         return true;
       case 6:
         m.created_by = str(r, h);
@@ -527,6 +524,17 @@ void write_statistics(CompactWriter& w, const Statistics& s) {
   w.struct_end();
 }
 
+// A list<KeyValue>'s header and elements (after the field header).
+void write_key_values(CompactWriter& w, const std::vector<KeyValue>& pairs) {
+  w.list_header(CType::structure, static_cast<std::uint32_t>(pairs.size()));
+  for (const KeyValue& kv : pairs) {
+    w.struct_begin();
+    w.field_binary(1, kv.key);
+    if (kv.value) w.field_binary(2, *kv.value);
+    w.struct_end();
+  }
+}
+
 void write_logical(CompactWriter& w, const LogicalType& t) {
   using K = LogicalType::Kind;
   w.struct_begin();
@@ -598,6 +606,10 @@ void write_file_metadata(CompactWriter& w, const FileMetaData& m) {
       w.field_i64(5, cm.num_values);
       w.field_i64(6, cm.total_uncompressed_size);
       w.field_i64(7, cm.total_compressed_size);
+      if (!cm.key_value_metadata.empty()) {
+        w.field(8, CType::list);
+        write_key_values(w, cm.key_value_metadata);
+      }
       w.field_i64(9, cm.data_page_offset);
       if (cm.dictionary_page_offset) w.field_i64(11, *cm.dictionary_page_offset);
       if (cm.statistics) {
@@ -618,13 +630,7 @@ void write_file_metadata(CompactWriter& w, const FileMetaData& m) {
   }
   if (!m.key_value_metadata.empty()) {
     w.field(5, CType::list);
-    w.list_header(CType::structure, static_cast<std::uint32_t>(m.key_value_metadata.size()));
-    for (const KeyValue& kv : m.key_value_metadata) {
-      w.struct_begin();
-      w.field_binary(1, kv.key);
-      if (kv.value) w.field_binary(2, *kv.value);
-      w.struct_end();
-    }
+    write_key_values(w, m.key_value_metadata);
   }
   if (m.created_by) w.field_binary(6, *m.created_by);
   if (m.has_column_orders) {

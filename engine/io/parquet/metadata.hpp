@@ -63,6 +63,12 @@ struct Statistics {
   std::optional<std::string> max_value, min_value;  // fields 5, 6 (column order)
 };
 
+// A key without a value has no value (not an empty one): writers may omit field 2.
+struct KeyValue {
+  std::string key;
+  std::optional<std::string> value;
+};
+
 struct ColumnMetaData {
   int type = 0;
   std::vector<int> encodings;
@@ -71,6 +77,7 @@ struct ColumnMetaData {
   std::int64_t num_values = 0;
   std::int64_t total_uncompressed_size = 0;
   std::int64_t total_compressed_size = 0;
+  std::vector<KeyValue> key_value_metadata;  // field 8: the column chunk's own pairs
   std::int64_t data_page_offset = 0;
   std::optional<std::int64_t> dictionary_page_offset;
   std::optional<Statistics> statistics;
@@ -86,11 +93,6 @@ struct RowGroup {
   std::vector<ColumnChunk> columns;
   std::int64_t total_byte_size = 0;
   std::int64_t num_rows = 0;
-};
-
-struct KeyValue {
-  std::string key;
-  std::optional<std::string> value;
 };
 
 struct FileMetaData {

@@ -271,6 +271,7 @@ ChunkInfo chunk_info(const ColumnMetaData& m, const ColumnDescriptor& d) {
   c.num_values = m.num_values;
   c.compressed_bytes = m.total_compressed_size;
   c.uncompressed_bytes = m.total_uncompressed_size;
+  for (const KeyValue& e : m.key_value_metadata) c.key_value_metadata.push_back({e.key, e.value});
   if (m.statistics) {
     const Statistics& s = *m.statistics;
     c.statistics.null_count = s.null_count;
@@ -505,7 +506,13 @@ void ChunkDecoder::decode_values(std::span<const std::uint8_t> data, int encodin
         if (len > data.size() - 4) throw DecodeError("RLE booleans run past the page", 0);
         ws_.idx.resize(n);
         RleDecoder(data.subspan(4, len), 1).decode(ws_.idx.data(), n);
-        for (std::size_t i = 0; i < n; ++i) out[i] = static_cast<std::uint8_t>(ws_.idx[i]);
+        for (std::size_t i = 0; i < n; ++i) {
+          // A repeated run stores its value in a whole byte: only 0 and 1 are booleans.
+          if (ws_.idx[i] > 1) {
+            throw DecodeError(fmt::format("an RLE run repeats {}, not a boolean", ws_.idx[i]), 0);
+          }
+          out[i] = static_cast<std::uint8_t>(ws_.idx[i]);
+        }
         return;
       }
       break;
@@ -653,6 +660,19 @@ void ChunkDecoder::data_page(std::span<const std::uint8_t> values,
   std::visit(
       [&](auto& out) {
         using V = std::decay_t<decltype(out)>;
+        // A page of NULLs only has no values to decode: its value section may well be
+        // empty (a v2 page's, when nothing but levels was written).
+        if (present == 0) {
+          if constexpr (std::is_same_v<V, StringVector>) {
+            for (std::size_t i = 0; i < n; ++i) out.push_back(std::string_view{});
+          } else {
+            using T = typename V::value_type;
+            T fill{};
+            if constexpr (std::is_floating_point_v<T>) fill = std::numeric_limits<T>::quiet_NaN();
+            std::fill_n(values_base(out) + row_, n, fill);
+          }
+          return;
+        }
         if constexpr (std::is_same_v<V, StringVector>) {
           if (present == n) {
             decode_strings(values, encoding, n, out);
@@ -797,15 +817,21 @@ Column ChunkDecoder::decode(Column reuse) {
          fmt::format("column '{}' is compressed with {}, which is not supported",
                      leaf_.descriptor.name, codec_name(meta_.codec)));
   }
+  // The chunk begins at its first page: the dictionary page, if any, else the first
+  // data page. No page can begin inside the leading magic, so an offset below 4 marks
+  // a page that is not there (a data page offset of 0 beside a dictionary page).
   std::int64_t start = meta_.data_page_offset;
-  if (meta_.dictionary_page_offset && *meta_.dictionary_page_offset > 0 &&
-      *meta_.dictionary_page_offset < start) {
+  if (meta_.dictionary_page_offset && *meta_.dictionary_page_offset >= 4 &&
+      (start < 4 || *meta_.dictionary_page_offset < start)) {
     start = *meta_.dictionary_page_offset;
   }
   const std::uint64_t size = src_.size();
-  if (start < 4 || meta_.total_compressed_size < 0 || static_cast<std::uint64_t>(start) > size ||
-      static_cast<std::uint64_t>(meta_.total_compressed_size) >
-          size - static_cast<std::uint64_t>(start)) {
+  // A chunk of no rows holds no values: none of it is read, so its place is not
+  // checked either (writers differ in what they put there).
+  if (rows_ > 0 &&
+      (start < 4 || meta_.total_compressed_size < 0 || static_cast<std::uint64_t>(start) > size ||
+       static_cast<std::uint64_t>(meta_.total_compressed_size) >
+           size - static_cast<std::uint64_t>(start))) {
     fail("parquet-chunk-out-of-bounds", file,
          static_cast<std::uint64_t>(std::max<std::int64_t>(start, 0)),
          fmt::format(
@@ -836,7 +862,7 @@ Column ChunkDecoder::decode(Column reuse) {
                      "bytes per column chunk",
                      leaf_.descriptor.name, rows_, options_.max_chunk_bytes));
   }
-  const auto chunk_len = static_cast<std::size_t>(meta_.total_compressed_size);
+  const auto chunk_len = rows_ == 0 ? 0 : static_cast<std::size_t>(meta_.total_compressed_size);
   // A zstd chunk of DOUBLE values is read into the end of the values' own storage, with
   // room past the values for the frames' margin, and its pages decompress in place:
   // no second megabyte-sized buffer per column chunk, fresh memory being the dearest
@@ -868,6 +894,7 @@ Column ChunkDecoder::decode(Column reuse) {
         }
       },
       column_.values);
+  if (rows_ == 0) return std::move(column_);
   in_place_ = tail > 0;
   std::uint8_t* const bytes = in_place_ ? direct_ + rows_ * sizeof(double) + tail - chunk_len
                                         : ws_.chunk.get(chunk_len, chunk_len / 8);
@@ -976,9 +1003,8 @@ Column ChunkDecoder::decode(Column reuse) {
         if (lv > body.size() || lv > usize) {
           page_fail("parquet-corrupt-page", "the levels of a V2 page are longer than the page");
         }
-        if (h.repetition_levels_byte_length > 0) {
-          page_fail("parquet-unsupported-column", "repetition levels in a flat column");
-        }
+        // A flat column's repetition levels are all 0, of bit width 0: a section some
+        // writers emit anyway (runs without value bytes) says nothing, and is skipped.
         const auto n = static_cast<std::size_t>(h.num_values);
         const bool compressed = h.is_compressed && meta_.codec != 0;
         const auto levels_of = [&] {

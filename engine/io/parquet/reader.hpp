@@ -52,6 +52,12 @@ struct ChunkStatistics {
   StatValue min, max;  // monostate when the writer stored none (or they can't be trusted)
 };
 
+// One key-value metadata pair; a key without a value has none (not an empty one).
+struct KeyValueEntry {
+  std::string key;
+  std::optional<std::string> value;
+};
+
 // What the footer says about one column chunk.
 struct ChunkInfo {
   std::string codec;                   // "ZSTD", …
@@ -60,11 +66,7 @@ struct ChunkInfo {
   std::int64_t compressed_bytes = 0;
   std::int64_t uncompressed_bytes = 0;
   ChunkStatistics statistics;
-};
-
-struct KeyValueEntry {
-  std::string key;
-  std::optional<std::string> value;
+  std::vector<KeyValueEntry> key_value_metadata;  // the chunk's own (ColumnMetaData field 8)
 };
 
 namespace detail {

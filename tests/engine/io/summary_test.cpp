@@ -77,5 +77,31 @@ TEST(Summary, TextViewNamesEveryColumn) {
   EXPECT_NE(text.find("rows:        4"), std::string::npos);
 }
 
+TEST(Summary, ColumnNotReadHasNoCounts) {
+  // A column the reader could not decode: listed with its layout, no counts at all
+  // (not zeros, which would read as data); a chunk's metadata pairs under it.
+  DatasetSummary s;
+  s.num_rows = 3;
+  s.row_group_rows = {3};
+  ColumnSummary c;
+  c.descriptor = make_descriptor("g.x", ValueType::int32, true);
+  c.descriptor.value_type = ValueType::unsupported;
+  c.descriptor.unsupported_reason = "nested";
+  c.type = "INT32";
+  c.read = false;
+  c.codecs = {"ZSTD"};
+  c.encodings = {"PLAIN"};
+  c.key_value_metadata = {{"unit", "mm"}, {"bare", std::nullopt}};
+  s.columns.push_back(c);
+  const std::string text = to_text(s);
+  EXPECT_NE(text.find("(not readable: nested)"), std::string::npos) << text;
+  EXPECT_EQ(text.find("count"), std::string::npos) << text;
+  EXPECT_NE(text.find("metadata: unit = mm\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("metadata: bare = (null)\n"), std::string::npos) << text;
+  const auto j = nlohmann::json::parse(to_json(s));
+  EXPECT_TRUE(j["columns"][0]["count"].is_null());
+  EXPECT_TRUE(j["columns"][0]["null_count"].is_null());
+}
+
 }  // namespace
 }  // namespace mountscreen::io

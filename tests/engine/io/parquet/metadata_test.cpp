@@ -39,6 +39,8 @@ TEST(Metadata, FileMetaDataRoundTrip) {
     cm.total_uncompressed_size = 200;
     cm.data_page_offset = 50;
     cm.dictionary_page_offset = 4;
+    cm.key_value_metadata = {{"unit", std::string(name) == "a" ? "mm" : ""},
+                             {"bare", std::nullopt}};
     Statistics s;
     s.null_count = 2;
     s.min_value = std::string("\x01\x00\x00\x00", 4);
@@ -72,11 +74,44 @@ TEST(Metadata, FileMetaDataRoundTrip) {
   EXPECT_EQ(cm.dictionary_page_offset, 4);
   EXPECT_EQ(cm.statistics->null_count, 2);
   EXPECT_EQ(cm.statistics->max_value, std::string("\x09\x00\x00\x00", 4));
+  ASSERT_EQ(cm.key_value_metadata.size(), 2u);
+  EXPECT_EQ(cm.key_value_metadata[0].value, std::optional<std::string>(""));
+  EXPECT_FALSE(cm.key_value_metadata[1].value.has_value());
+  EXPECT_EQ(back.row_groups[0].columns[0].meta_data->key_value_metadata[0].value, "mm");
   ASSERT_EQ(back.key_value_metadata.size(), 2u);
   EXPECT_EQ(back.key_value_metadata[0].value, "v");
   EXPECT_FALSE(back.key_value_metadata[1].value.has_value());
   EXPECT_EQ(back.created_by, "test");
   EXPECT_TRUE(back.has_column_orders);
+}
+
+TEST(Metadata, ColumnChunkKeyValueMetadata) {
+  // A ColumnChunk encoded by hand from the compact protocol: ColumnMetaData field 8
+  // is a list of two KeyValue structs, the second without its value (field 2); the
+  // data page offset is 0 and the dictionary page offset 4.
+  const std::string kv1 = std::string("\x18\x03") + "foo" + "\x18\x03" + "bar" + '\0';
+  const std::string kv2 = std::string("\x18\x15") + "thisiskeywithoutvalue" + '\0';
+  const std::string bytes =
+      std::string("\x26\x08\x1c", 3) +                      // file_offset 4, meta_data
+      std::string("\x15\x02\x19\x15\x00", 5) +              // type INT32, encodings [PLAIN]
+      std::string("\x19\x18\x01", 3) + "c" +                // path_in_schema ["c"]
+      std::string("\x15\x00\x16\x00\x16\x1c\x16\x1c", 8) +  // codec, sizes
+      std::string("\x19\x2c", 2) + kv1 + kv2 +              // key_value_metadata
+      std::string("\x16\x00\x26\x08\x00\x00", 6);           // offsets 0 and 4, STOPs
+  CompactReader r({reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size()}, "f", 0,
+                  "footer");
+  const ColumnChunk c = read_column_chunk(r);
+  EXPECT_EQ(r.position(), bytes.size());
+  ASSERT_TRUE(c.meta_data.has_value());
+  const ColumnMetaData& m = *c.meta_data;
+  EXPECT_EQ(m.total_compressed_size, 14);
+  ASSERT_EQ(m.key_value_metadata.size(), 2u);
+  EXPECT_EQ(m.key_value_metadata[0].key, "foo");
+  EXPECT_EQ(m.key_value_metadata[0].value, "bar");
+  EXPECT_EQ(m.key_value_metadata[1].key, "thisiskeywithoutvalue");
+  EXPECT_FALSE(m.key_value_metadata[1].value.has_value());
+  EXPECT_EQ(m.data_page_offset, 0);
+  EXPECT_EQ(m.dictionary_page_offset, 4);
 }
 
 TEST(Metadata, LogicalTypeBytesPassThrough) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <random>
 
 #include "engine/io/parquet/codec.hpp"
@@ -16,6 +17,7 @@
 #include "engine/io/parquet/reader.hpp"
 #include "engine/io/parquet/thrift.hpp"
 #include "tests/engine/io/io_test_support.hpp"
+#include "tests/engine/io/parquet/hand_made.hpp"
 #include "tests/support/run.hpp"
 
 namespace mountscreen::io::parquet {
@@ -50,21 +52,9 @@ Diagnostic read_error(const std::string& bytes, ReaderOptions options = {}, bool
   return d;
 }
 
-std::string page(PageHeader h, const std::string& body) {
-  CompactWriter w;
-  write_page_header(w, h);
-  return w.bytes() + body;
-}
-
-std::string le32(std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); }
-
-// "PAR1", the serialised `pages`, then the footer `m`, its length and "PAR1".
-std::string parquet_file(const std::string& pages, const FileMetaData& m) {
-  CompactWriter w;
-  write_file_metadata(w, m);
-  const auto len = static_cast<std::uint32_t>(w.bytes().size());
-  return "PAR1" + pages + w.bytes() + le32(len) + "PAR1";
-}
+using hand::le32;
+using hand::page;
+using hand::parquet_file;
 
 // The footer of a file of one REQUIRED DOUBLE column "x" with `rows` rows, made of
 // `pages` (already serialised, from byte 4 on), with the given codec.
@@ -724,6 +714,18 @@ TEST(BadInput, UnsupportedColumnsAreListedAndRefusedOnlyWhenAsked) {
   const Diagnostic d = test::expect_input_error([&] { (void)r.read_row_group(0, ask); });
   EXPECT_EQ(d.code, "parquet-unsupported-column");
   EXPECT_NE(d.message.find("g.x"), std::string::npos);
+  // `inspect` lists the unread columns without counts (their statistics say 1 NULL of
+  // 2 values, which a count line would present as data), and counts y.
+  const auto text = fixtures::run_screen({"inspect", path});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_EQ(text.out.find("count 1, nulls 1"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("count 2, nulls 0"), std::string::npos) << text.out;
+  const auto json = fixtures::run_screen({"inspect", path, "--json"});
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const auto j = nlohmann::json::parse(json.out);
+  EXPECT_TRUE(j["columns"][0]["count"].is_null());
+  EXPECT_TRUE(j["columns"][2]["null_count"].is_null());
+  EXPECT_EQ(j["columns"][1]["count"], 2);
 }
 
 TEST(BadInput, SchemaNestedTooDeeply) {

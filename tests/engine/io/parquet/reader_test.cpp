@@ -47,6 +47,10 @@ std::vector<FixtureCase> manifest() {
   // Written for this project by DuckDB 1.5.6 (see tests/data/parquet/EXTRA.md).
   out.push_back({"int_annotations", "int_annotations.rows.jsonl", 3000});
   out.push_back({"logical_types", "logical_types.rows.jsonl", 2500});
+  // Built by hand (reader_conformance_test.cpp); summaries and rows as DuckDB reads them.
+  out.push_back({"bool_rle", "bool_rle.rows.jsonl", 104});
+  out.push_back({"v2_empty_values", "v2_empty_values.rows.jsonl", 1});
+  out.push_back({"column_chunk_kv", "column_chunk_kv.rows.jsonl", 3});
   return out;
 }
 
