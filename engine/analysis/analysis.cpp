@@ -95,7 +95,10 @@ void analyze(const Model& model, std::span<const MountSI> mounts, AnalysisWorksp
     v[q::kF + d] = std::sqrt(ws.modes.omega2[ws.mode_of_dof[d]]) / kTwoPi;
     const Complex lambda = ws.damped.lambda[ws.pair_of_mode[d]];
     v[q::kFd + d] = std::abs(lambda.imag()) / kTwoPi;
-    v[q::kZeta + d] = -lambda.real() / std::abs(lambda);
+    // An undamped mode within rounding of the imaginary axis has zeta exactly 0, not
+    // a signed rounding error.
+    const bool undamped = std::abs(lambda.real()) <= kUndampedTolerance * std::abs(lambda);
+    v[q::kZeta + d] = undamped ? 0.0 : -lambda.real() / std::abs(lambda);
   }
   const Mat6 p = participation(ws.phi_r, ws.phi_l);  // p(dof, mode), named order
   for (int m = 0; m < kDofs; ++m) {

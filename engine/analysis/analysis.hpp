@@ -26,7 +26,7 @@ enum class Status : std::uint8_t {
   ok,
   K_not_pd,         // stiffness matrix not positive definite (e.g. too few mounts)
   overdamped,       // a damped eigenvalue with |Im lambda| <= 1e-10 |lambda|
-  unstable,         // a damped eigenvalue with Re lambda >= 0
+  unstable,         // a damped eigenvalue with Re lambda > 1e-12 |lambda| (0 is undamped, ok)
   ill_conditioned,  // 1-norm condition of the unit-column eigenvector matrix > 1e8
 };
 inline constexpr int kStatusCount = 5;

@@ -188,8 +188,10 @@ DampedOutcome classify(const Complex* lambdas, int n) {
   for (int i = 0; i < n; ++i) {
     if (std::abs(lambdas[i].imag()) <= 1e-10 * std::abs(lambdas[i])) return DampedOutcome::overdamped;
   }
+  // An eigenvalue on the imaginary axis up to rounding is an undamped mode, which is
+  // valid (a setup without damping data): only growth makes the setup unstable.
   for (int i = 0; i < n; ++i) {
-    if (!(lambdas[i].real() < 0.0)) return DampedOutcome::unstable;
+    if (!(lambdas[i].real() <= kUndampedTolerance * std::abs(lambdas[i]))) return DampedOutcome::unstable;
   }
   return DampedOutcome::ok;
 }

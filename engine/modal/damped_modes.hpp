@@ -29,8 +29,12 @@ namespace mountscreen {
 enum class DampedOutcome {
   ok,
   overdamped,  // an eigenvalue with |Im lambda| <= 1e-10 |lambda|
-  unstable,    // an eigenvalue with Re lambda >= 0
+  unstable,    // an eigenvalue with Re lambda > kUndampedTolerance |lambda|
 };
+
+// |Re lambda| <= kUndampedTolerance |lambda| is an undamped mode (zeta = 0, fd = f):
+// valid, as every setup whose damping is all 0. docs/physics.md, Status.
+inline constexpr double kUndampedTolerance = 1e-12;
 
 struct DampedModes {
   std::array<Complex, kDofs> lambda;  // Im > 0; rad/s

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "tests/support/setups.hpp"
@@ -160,6 +161,36 @@ TEST(Analysis, StatusUnstable) {
   EXPECT_TRUE(all_nan(a));
 }
 
+TEST(Analysis, UndampedSetupIsOkWithTheQuantitiesOfMAndK) {
+  // Every damping 0: the setup is valid (docs/physics.md, Status). The quantities
+  // of M and K alone are those of the damped setup, bit for bit (nothing of C
+  // enters them); the damped modes are the undamped ones: fd = f, zeta = 0.
+  mountscreen::Setup s = fixtures::nominal_setup();
+  const Analysis damped = analyze(Model(s));
+  for (auto& m : s.mounts) m.damping_ns_per_mm.setZero();
+  for (const bool fallback : {false, true}) {
+    const Model model(s);
+    auto ws = std::make_unique<AnalysisWorkspace>();
+    ws->damped_options.force_fallback = fallback;
+    Analysis a;
+    analyze(model, model.mounts(), *ws, a);
+    ASSERT_EQ(a.status, Status::ok) << fallback;
+    EXPECT_EQ(a.used_fallback, fallback);
+    const double tol = fallback ? 1e-8 : 0.0;
+    for (int d = 0; d < kDofs; ++d) {
+      EXPECT_NEAR(a.values[q::kFd + d], a.values[q::kF + d], tol * a.values[q::kF + d]) << d;
+      EXPECT_EQ(a.values[q::kZeta + d], 0.0) << d;
+    }
+    for (int i = 0; i < q::kCount; ++i) {
+      if (i >= q::kFd && i < q::kImpurity) continue;  // fd, zeta depend on C
+      if (i == q::kVdv) continue;
+      EXPECT_EQ(a.values[i], damped.values[i]) << q::columns()[i].name;
+    }
+    EXPECT_TRUE(std::isfinite(a.vdv()));
+    EXPECT_GT(a.vdv(), damped.vdv());  // nothing dissipates the impulse
+  }
+}
+
 TEST(Analysis, StatusIllConditioned) {
   // A vertical stiffness 1e13 times the others: |lambda| spans ~6.5 decades, K is
   // still positive definite, and the unit-column eigenvector matrix of [q; q'] has
@@ -182,7 +213,7 @@ TEST(Analysis, StatusNames) {
 
 TEST(Analysis, NominalGoldenValuesRegressionGuard) {
   // Not a proof of correctness (the tests above are): a tripwire against unintended
-  // changes. Values recorded from this implementation on 2026-12-14.
+  // changes. Values recorded from this implementation.
   const Analysis a = analyze(Model(fixtures::nominal_setup()));
   EXPECT_NEAR(a.coupling_pct(0, 0), 66.95, 0.01);
   EXPECT_NEAR(a.coupling_pct(1, 1), 92.04, 0.01);

@@ -133,6 +133,23 @@ TEST(DampedModes, HeavyDampingIsOverdampedAndNegativeDampingUnstable) {
   EXPECT_EQ(negative.solve(d, true), DampedOutcome::unstable);
 }
 
+TEST(DampedModes, ZeroDampingGivesTheUndampedModesOnBothPaths) {
+  // C = 0: the eigenvalues are +-i w of K phi = w^2 M phi, an undamped (valid) setup.
+  Problem p(fixtures::nominal_setup());
+  for (auto& m : p.mounts) m.c_ns_per_m.setZero();
+  p.refresh();
+  for (const bool fallback : {false, true}) {
+    DampedModes d;
+    ASSERT_EQ(p.solve(d, fallback), DampedOutcome::ok) << fallback;
+    const std::vector<int> idx = order_by_frequency(d);
+    for (int i = 0; i < kDofs; ++i) {
+      const double w = std::sqrt(p.real.omega2[i]);
+      EXPECT_LE(std::abs(d.lambda[idx[i]] - Complex(0.0, w)), 1e-10 * w) << i << " " << fallback;
+    }
+    expect_reconstructs_initial_state(p, d);
+  }
+}
+
 TEST(Mac, KnownValues) {
   const Vec6 a = (Vec6() << 1, 0, 0, 0, 0, 0).finished();
   const Vec6 b = (Vec6() << 0, 1, 0, 0, 0, 0).finished();

@@ -54,6 +54,43 @@ TEST(VdvExact, OneDofLimitMatchesClosedForm) {
   EXPECT_NEAR(an.vdv(), want, 1e-6 * want);
 }
 
+TEST(VdvExact, UndampedModeIntegratesItsZeroExponentTermsToTheWindowLength) {
+  // One undamped mode: F = 2 Re(a e^{i w t}) = 2 cos(w t) for a = 1, and
+  // integral 16 cos^4 = 16 (3T/8 + sin(2wT)/(4w) + sin(4wT)/(32w)): the s = 0 terms
+  // (|a|^4 of S22) give the 3T/8 part, the others oscillate.
+  ForceModes f;
+  for (int i = 0; i < kDofs; ++i) {
+    f.lambda[i] = Complex(0.0, 2.0 * M_PI * (3.0 + i));
+    f.amplitude[i] = 0.0;
+  }
+  f.amplitude[0] = 1.0;
+  const double w = f.lambda[0].imag();
+  for (const double T : {2.0, 0.37, 10.0}) {
+    const double want = 16.0 * (3.0 * T / 8.0 + std::sin(2 * w * T) / (4 * w) + std::sin(4 * w * T) / (32 * w));
+    EXPECT_NEAR(force_fourth_power_integral(f, 0.0, T), want, 1e-12 * want) << T;
+  }
+  // Shifted window [t0, t1]: the antiderivative's difference.
+  auto prim = [&](double t) {
+    return 16.0 * (3.0 * t / 8.0 + std::sin(2 * w * t) / (4 * w) + std::sin(4 * w * t) / (32 * w));
+  };
+  EXPECT_NEAR(force_fourth_power_integral(f, 0.3, 1.9), prim(1.9) - prim(0.3), 1e-12 * prim(1.9));
+}
+
+TEST(VdvExact, UndampedSetupAgreesWithTimeStepping) {
+  // Every damping 0: the exact sum (zero-exponent terms included) and the second
+  // algorithm agree; the VDV over the finite window is finite.
+  mountscreen::Setup s = fixtures::nominal_setup();
+  for (auto& m : s.mounts) m.damping_ns_per_mm.setZero();
+  const Model model(s);
+  auto ws = std::make_unique<AnalysisWorkspace>();
+  Analysis an;
+  analyze(model, model.mounts(), *ws, an);
+  ASSERT_EQ(an.status, Status::ok);
+  ASSERT_TRUE(std::isfinite(an.vdv()));
+  const double stepped = vdv_time_stepping(model.mass_inverse(), ws->K, ws->C, 10.0, 0.0, 2.0, 1e-4).vdv;
+  EXPECT_NEAR(an.vdv(), stepped, 1e-4 * stepped);
+}
+
 TEST(VdvExact, MultisetSumEqualsQuadratureOfTheModalForce) {
   // Random modal forms, including nearly undamped pairs whose quadruple sums fall
   // into the small-|s T| series: compare with composite 8-point Gauss-Legendre.
