@@ -104,6 +104,7 @@ std::string render_text(const Setup& setup, const Analysis& a) {
 
 int run(const AnalyzeOptions& opt) {
   const Setup setup = load_setup_file(opt.setup_path);
+  std::fputs(mountscreen::render_text(setup.warnings, setup.source_text).c_str(), stderr);
   const Model model(setup);
   auto ws = std::make_unique<AnalysisWorkspace>();
   Analysis a;

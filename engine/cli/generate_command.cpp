@@ -70,6 +70,7 @@ class ProgressBar {
 
 int run(const GenerateCliOptions& opt) {
   const Setup setup = load_setup_file(opt.setup_path);
+  if (!opt.quiet) std::fputs(mountscreen::render_text(setup.warnings, setup.source_text).c_str(), stderr);
   SamplingSpec spec = setup.sampling;
   if (opt.n) {
     if (*opt.n == 0) throw InputError(usage_error("-n must be at least 1", "give the number of setups to sample"));

@@ -77,6 +77,9 @@ struct Setup {
   // Where each value was written, keyed "powertrain.mass", "mount.0.stiffness",
   // "mount.0" (the table) ...; empty for setups built in code.
   std::map<std::string, SourceSpan> spans;
+  // Warnings found when the file was read (plausibility: values that look like a
+  // wrong unit); the setup is valid regardless. Empty for setups built in code.
+  Diagnostics warnings;
 
   // The span recorded for `key`, else the span of the whole file.
   [[nodiscard]] SourceSpan span_of(const std::string& key) const;

@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <optional>
 #include <fstream>
 #include <sstream>
@@ -11,6 +14,7 @@
 #include <vector>
 
 #include "engine/diag/suggest.hpp"
+#include "engine/model/assembly.hpp"
 
 namespace mountscreen {
 
@@ -68,6 +72,7 @@ class Loader {
 
     if (!diags_.has_errors()) diags_.append(validate(setup_));
     if (diags_.has_errors()) throw InputError(std::move(diags_), setup_.source_text);
+    setup_.warnings = plausibility_warnings(setup_);
     return std::move(setup_);
   }
 
@@ -414,7 +419,111 @@ class Loader {
   Diagnostics diags_;
 };
 
+// Plausible ranges for a passenger-car or light-truck powertrain; a value outside
+// them is far more often a unit slip than a real design.
+constexpr double kMassMinKg = 10.0;
+constexpr double kMassMaxKg = 2000.0;
+constexpr double kGyrationMinM = 0.02;
+constexpr double kGyrationMaxM = 2.0;
+constexpr double kMountDistanceMaxMm = 3000.0;
+constexpr double kFrequencyMinHz = 0.5;
+constexpr double kFrequencyMaxHz = 100.0;
+
 }  // namespace
+
+Diagnostics plausibility_warnings(const Setup& setup) {
+  Diagnostics out;
+  auto warn = [&](std::string code, const std::string& key, std::string message, std::string hint) {
+    Diagnostic d;
+    d.code = std::move(code);
+    d.severity = Severity::warning;
+    d.span = setup.span_of(key);
+    d.message = std::move(message);
+    d.hint = std::move(hint);
+    out.add(std::move(d));
+  };
+  const Powertrain& pt = setup.powertrain;
+  const double m = pt.mass_kg;
+  if (m < kMassMinKg) {
+    warn("setup-implausible-mass", "powertrain.mass",
+         fmt::format("powertrain mass {} kg is below {} kg", m, kMassMinKg),
+         "mass is in kg: was it written in tonnes (275 kg = 0.275 t)?");
+  } else if (m > kMassMaxKg) {
+    warn("setup-implausible-mass", "powertrain.mass",
+         fmt::format("powertrain mass {} kg is above {} kg", m, kMassMaxKg),
+         "mass is in kg: was it written in grams, or as a weight in N (275 kg weighs 2698 N)?");
+  }
+
+  // The radius of gyration follows from the mass: a mass in the wrong unit would set
+  // it off too, and one mistake gets one warning.
+  const Eigen::SelfAdjointEigenSolver<Mat3> inertia(pt.inertia_kgm2, Eigen::EigenvaluesOnly);
+  const Vec3 moments = inertia.eigenvalues();  // ascending, > 0 for a valid setup
+  const double r_min = std::sqrt(moments[0] / m);
+  const double r_max = std::sqrt(moments[2] / m);
+  if (!out.empty()) {
+    // the mass is off already
+  } else if (r_max > kGyrationMaxM) {
+    warn("setup-implausible-inertia", "powertrain.inertia",
+         fmt::format("the largest principal inertia, {:.6g} kg*m^2, is that of a {} kg body with a "
+                     "radius of gyration of {:.3g} m (a powertrain has 0.1 to 0.5 m)",
+                     moments[2], m, r_max),
+         "inertia is in kg*m^2: was it written in kg*mm^2 (1e6 times larger) or kg*cm^2 (1e4)?");
+  } else if (r_min < kGyrationMinM) {
+    warn("setup-implausible-inertia", "powertrain.inertia",
+         fmt::format("the smallest principal inertia, {:.6g} kg*m^2, is that of a {} kg body with a "
+                     "radius of gyration of {:.3g} m (a powertrain has 0.1 to 0.5 m)",
+                     moments[0], m, r_min),
+         "inertia is in kg*m^2 and mass in kg: was one of them written in another unit "
+         "(t*m^2, or the mass in grams)?");
+  }
+
+  for (std::size_t i = 0; i < setup.mounts.size(); ++i) {
+    const MountSpec& mount = setup.mounts[i];
+    const double d_mm = (mount.position_mm - pt.cg_mm).norm();
+    if (d_mm > kMountDistanceMaxMm) {
+      warn("setup-implausible-position", fmt::format("mount.{}.position", i),
+           fmt::format("mount '{}' is {:.4g} m from the CG", mount.name, d_mm * kMmToM),
+           "positions and cg are in mm, in one frame: were the positions written in 1/10 mm or "
+           "µm, or given from the vehicle origin while cg was left at 0?");
+    }
+  }
+  // The frequencies follow from all of the above: when one of them is off already,
+  // they add nothing to its warning.
+  if (!out.empty()) return out;
+
+  // Undamped natural frequencies of K phi = w^2 M phi; a setup whose K is singular is
+  // left to the analysis (status K_not_pd).
+  std::vector<MountSI> mounts;
+  mounts.reserve(setup.mounts.size());
+  for (const MountSpec& spec : setup.mounts) mounts.push_back(to_si(spec, pt.cg_mm));
+  Mat6 K, C;
+  assemble_stiffness_damping(mounts, K, C);
+  const Eigen::GeneralizedSelfAdjointEigenSolver<Mat6> modes(K, mass_matrix(m, pt.inertia_kgm2),
+                                                             Eigen::EigenvaluesOnly);
+  if (modes.info() == Eigen::Success) {
+    const Vec6 w2 = modes.eigenvalues();  // ascending
+    constexpr double kTwoPi = 6.283185307179586;
+    if (w2[0] > 1e-9 * w2[5]) {
+      const double f_low = std::sqrt(w2[0]) / kTwoPi;
+      const double f_high = std::sqrt(w2[5]) / kTwoPi;
+      if (f_high > kFrequencyMaxHz) {
+        warn("setup-implausible-frequency", "mount.0.stiffness",
+             fmt::format("the highest undamped natural frequency is {:.4g} Hz, above {} Hz",
+                         f_high, kFrequencyMaxHz),
+             "stiffness is in N/mm: was it written in N/m (1000 times larger)? Also check the "
+             "mass (kg) and inertia (kg*m^2)");
+      }
+      if (f_low < kFrequencyMinHz) {
+        warn("setup-implausible-frequency", "mount.0.stiffness",
+             fmt::format("the lowest undamped natural frequency is {:.4g} Hz, below {} Hz",
+                         f_low, kFrequencyMinHz),
+             "stiffness is in N/mm: was it written in kN/mm (1000 times smaller)? Also check the "
+             "mass (kg) and inertia (kg*m^2)");
+      }
+    }
+  }
+  return out;
+}
 
 Setup parse_setup(std::string_view text, std::string_view source_name) {
   return Loader(text, source_name).run();

@@ -114,5 +114,22 @@ TEST(AnalyzeCommand, InvalidSetupPrintsNullsAndItsStatus) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(AnalyzeCommand, ImplausibleSetupWarnsAndStillSucceeds) {
+  // The nominal setup with its mass in grams: valid, analysed, exit 0, and a warning
+  // on stderr that names the likely unit mistake.
+  const auto dir = fixtures::temp_dir("grams");
+  const auto path = dir / "grams.toml";
+  std::ifstream in(kNominal);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  text.replace(text.find("mass = 275.0"), 12, "mass = 275000.0");
+  std::ofstream(path) << text;
+  const auto r = run_screen("analyze '" + path.string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("grams.toml:6:8: warning[setup-implausible-mass]"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("grams"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("Status  ok"), std::string::npos) << r.out;
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace mountscreen

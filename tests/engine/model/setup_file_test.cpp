@@ -2,6 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
 #include "tests/support/setups.hpp"
 
 namespace mountscreen {
@@ -159,6 +165,74 @@ TEST(SetupFile, NoMountsAndUnreadable) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.diagnostics().items()[0].code, "setup-unreadable");
   }
+}
+
+// The shipped nominal setup with one value replaced; parses (valid) and returns
+// its warnings.
+Diagnostics warnings_of(const std::string& from, const std::string& to) {
+  const std::string path = std::string(MOUNTSCREEN_SOURCE_DIR) + "/datasets/nominal.toml";
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!from.empty()) {
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) text.replace(at, from.size(), to);
+  }
+  return parse_setup(text, "nominal.toml").warnings;
+}
+
+std::vector<std::string> codes(const Diagnostics& ds) {
+  std::vector<std::string> out;
+  for (const auto& d : ds) {
+    EXPECT_EQ(d.severity, Severity::warning) << d.code;
+    out.push_back(d.code);
+  }
+  return out;
+}
+
+TEST(SetupFilePlausibility, NominalSetupHasNoWarnings) {
+  EXPECT_TRUE(warnings_of("", "").empty());
+}
+
+TEST(SetupFilePlausibility, MassInGramsOrTonnes) {
+  const Diagnostics grams = warnings_of("mass = 275.0", "mass = 275000.0");
+  EXPECT_EQ(codes(grams), std::vector<std::string>{"setup-implausible-mass"});
+  EXPECT_NE(grams.items()[0].hint.find("grams"), std::string::npos);
+  EXPECT_EQ(grams.items()[0].span.line, 6u);  // the `mass =` line of nominal.toml
+  const Diagnostics tonnes = warnings_of("mass = 275.0", "mass = 0.275");
+  ASSERT_EQ(codes(tonnes), std::vector<std::string>{"setup-implausible-mass"});
+  EXPECT_NE(tonnes.items()[0].hint.find("tonnes"), std::string::npos);
+}
+
+TEST(SetupFilePlausibility, InertiaInKgSquareMillimetres) {
+  // 20 kg*m^2 = 2e7 kg*mm^2: a radius of gyration of sqrt(2e7 / 275) = 270 m.
+  const Diagnostics ds = warnings_of("[[20.0, 0.0, 0.0],\n           [0.0, 10.0, 0.0],\n           [0.0, 0.0, 17.0]]",
+                                     "[[20e6, 0.0, 0.0],\n           [0.0, 10e6, 0.0],\n           [0.0, 0.0, 17e6]]");
+  // The rotations' frequencies are 1000 times lower too (< 0.5 Hz), but one mistake
+  // gets one warning.
+  EXPECT_EQ(codes(ds), std::vector<std::string>{"setup-implausible-inertia"});
+  EXPECT_NE(ds.items()[0].hint.find("kg*mm^2"), std::string::npos);
+}
+
+TEST(SetupFilePlausibility, MountFarFromTheCg) {
+  const Diagnostics ds = warnings_of("position = [-150.0, -100.0, -70.0]", "position = [-1500.0, -3000.0, -700.0]");
+  const auto c = codes(ds);
+  ASSERT_FALSE(c.empty());
+  EXPECT_EQ(c[0], "setup-implausible-position");
+  EXPECT_NE(ds.items()[0].message.find("'rear'"), std::string::npos);
+  // 3 m is the limit: sqrt(1.5^2 + 3^2 + 0.7^2) = 3.43 m is beyond it, 2.9 m is not.
+  EXPECT_TRUE(warnings_of("position = [-150.0, -100.0, -70.0]", "position = [0.0, -2900.0, 0.0]")
+                  .empty());
+}
+
+TEST(SetupFilePlausibility, StiffnessInNewtonsPerMetreRaisesTheFrequencies) {
+  // x1000 stiffness: every frequency x sqrt(1000) = 31.6, the highest above 100 Hz.
+  std::string from = "stiffness = [400.0, 275.0, 450.0]";
+  const Diagnostics high = warnings_of(from, "stiffness = [400e3, 275e3, 450e3]");
+  const auto ch = codes(high);
+  ASSERT_EQ(ch, std::vector<std::string>{"setup-implausible-frequency"});
+  EXPECT_NE(high.items()[0].message.find("above 100 Hz"), std::string::npos);
+  EXPECT_NE(high.items()[0].hint.find("N/m"), std::string::npos);
 }
 
 }  // namespace
