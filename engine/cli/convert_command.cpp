@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <map>
 #include <string>
 #include <thread>
@@ -29,7 +30,11 @@ int run_convert(const ConvertOptions& o) {
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   w.threads = threads;
   if (io::csv::looks_like_csv(o.input)) {
-    const io::Table t = io::csv::read_csv(o.input);
+    Diagnostics warnings;
+    io::csv::CsvOptions csv_options;
+    csv_options.warnings = &warnings;
+    const io::Table t = io::csv::read_csv(o.input, csv_options);
+    std::fputs(render_text(warnings).c_str(), stderr);
     io::parquet::ParquetWriter writer(o.output, t.schema(), w);
     writer.write(t);
     writer.close();

@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <string>
 #include <thread>
 
@@ -32,7 +33,11 @@ void add_inspect_command(CLI::App& app, Dispatch& dispatch) {
     dispatch.run = [opts] {
       io::DatasetSummary s;
       if (io::csv::looks_like_csv(opts->data)) {
-        s = io::summarize(io::csv::read_csv(opts->data));
+        Diagnostics warnings;
+        io::csv::CsvOptions csv_options;
+        csv_options.warnings = &warnings;
+        s = io::summarize(io::csv::read_csv(opts->data, csv_options));
+        std::fputs(render_text(warnings).c_str(), stderr);
         s.files = {opts->data};
       } else {
         io::parquet::ReaderOptions ro;

@@ -20,6 +20,7 @@ namespace {
 struct Field {
   std::string text;
   bool quoted = false;
+  std::uint32_t line = 0, column = 0;  // where the field starts
 };
 
 [[noreturn]] void fail(const std::string& code, const std::string& file, std::uint32_t line,
@@ -64,6 +65,26 @@ bool iequals(std::string_view a, std::string_view b) {
 bool is_null_word(std::string_view s) {
   return s.empty() || iequals(s, "nan") || iequals(s, "na") || iequals(s, "null") ||
          iequals(s, "-nan") || iequals(s, "+nan");
+}
+
+// A spreadsheet's formula error, as Excel and LibreOffice export it.
+bool is_error_cell(std::string_view s) {
+  static constexpr std::string_view kErrors[] = {"#N/A",  "#DIV/0!", "#VALUE!", "#NUM!",
+                                                 "#REF!", "#NAME?",  "#NULL!"};
+  return std::any_of(std::begin(kErrors), std::end(kErrors),
+                     [&](std::string_view e) { return iequals(s, e); });
+}
+
+// "EA_CG_z [mm]" and "EA_CG_z (mm)" name the column "EA_CG_z".
+std::string_view strip_unit(std::string_view h) {
+  if (h.size() < 2) return h;
+  const char close = h.back();
+  const char open = close == ']' ? '[' : close == ')' ? '(' : 0;
+  if (open == 0) return h;
+  const std::size_t at = h.rfind(open);
+  if (at == std::string_view::npos || at == 0) return h;
+  const std::string_view name = trim(h.substr(0, at));
+  return name.empty() ? h : name;
 }
 
 bool parse_int(std::string_view s, std::int64_t& v) {
@@ -143,6 +164,8 @@ Table parse_csv(std::string_view text, const std::string& name, CsvOptions optio
     const std::uint32_t rec_line = line;
     for (;;) {
       Field f;
+      f.line = line;
+      f.column = col(i);
       if (i < text.size() && text[i] == '"') {
         f.quoted = true;
         const std::uint32_t qline = line, qcol = col(i);
@@ -203,9 +226,11 @@ Table parse_csv(std::string_view text, const std::string& name, CsvOptions optio
          "the first line must name the columns", text);
   }
   const std::vector<Field>& header = records[0];
+  std::vector<std::string> names;
   std::set<std::string> seen;
   for (std::size_t c = 0; c < header.size(); ++c) {
-    const std::string h(trim(header[c].text));
+    const std::string h(strip_unit(trim(header[c].text)));
+    names.push_back(h);
     if (h.empty()) {
       fail("csv-empty-header", name, record_line[0], 1,
            fmt::format("column {} of the header has no name", c + 1), "name every column", text);
@@ -232,6 +257,9 @@ Table parse_csv(std::string_view text, const std::string& name, CsvOptions optio
   for (std::size_t c = 0; c < ncols; ++c) {
     bool all_int = true, all_num = true, all_bool = true, any_null = false, any_value = false;
     bool any_empty = false;
+    std::size_t numbers = 0, others = 0, error_cells = 0;
+    const Field* first_other = nullptr;
+    const Field* first_error = nullptr;
     for (std::size_t r = 1; r <= nrows; ++r) {
       const Field& f = records[r][c];
       const std::string_view s = trim(f.text);
@@ -242,15 +270,50 @@ Table parse_csv(std::string_view text, const std::string& name, CsvOptions optio
       if (is_null_word(s)) {
         any_null = true;
         all_bool = false;
-        all_int = all_int && true;
+        continue;
+      }
+      if (is_error_cell(s)) {
+        if (error_cells++ == 0) first_error = &f;
         continue;
       }
       any_value = true;
       std::int64_t iv;
       double dv;
       if (all_int && !parse_int(s, iv)) all_int = false;
-      if (all_num && !parse_double(s, sep, dv)) all_num = false;
+      if (parse_double(s, sep, dv)) {
+        ++numbers;
+      } else {
+        all_num = false;
+        if (others++ == 0) first_other = &f;
+      }
       if (all_bool && !(iequals(s, "true") || iequals(s, "false"))) all_bool = false;
+    }
+    // Rows are counted as a spreadsheet does: the header is row 1.
+    if (others > 0 && numbers > others) {
+      fail("csv-not-a-number", name, first_other->line, first_other->column,
+           fmt::format("'{}' at row {}, column {} ('{}') is not a number, while {} other cells "
+                       "of the column are",
+                       trim(first_other->text), first_other->line, c + 1, names[c], numbers),
+           "write a number, or leave the cell empty (or NaN) for a missing value", text);
+    }
+    // Error cells are missing numbers (or booleans); in a text column they stay text.
+    const bool text_column = any_value && !all_num && !all_bool;
+    if (error_cells > 0 && !text_column) {
+      if (options.warnings != nullptr) {
+        Diagnostic d;
+        d.code = "csv-error-cell";
+        d.severity = Severity::warning;
+        d.span.file = name;
+        d.span.line = first_error->line;
+        d.span.column = first_error->column;
+        d.message = fmt::format(
+            "column '{}' has {} spreadsheet error cell{} ({} at row {}, column {} is the first), "
+            "read as NULL",
+            names[c], error_cells, error_cells == 1 ? "" : "s", trim(first_error->text),
+            first_error->line, c + 1);
+        d.hint = "a formula failed in the spreadsheet; its rows count as invalid in screening";
+        options.warnings->add(std::move(d));
+      }
     }
     ValueType type = ValueType::string;
     if (any_value && all_int) {
@@ -263,9 +326,9 @@ Table parse_csv(std::string_view text, const std::string& name, CsvOptions optio
       type = any_null || any_empty || nrows == 0 ? ValueType::float64 : ValueType::string;
     }
     // In a string column, only an empty field is NULL ("NA" may be a real value).
-    const bool nullable = any_empty || (type != ValueType::string && any_null);
+    const bool nullable = any_empty || (type != ValueType::string && (any_null || error_cells > 0));
     Column col_out;
-    col_out.descriptor = make_descriptor(std::string(trim(header[c].text)), type, nullable);
+    col_out.descriptor = make_descriptor(names[c], type, nullable);
     col_out.values = make_values(type);
     if (nullable) col_out.validity.assign(nrows, 1);
     std::visit(
@@ -275,7 +338,8 @@ Table parse_csv(std::string_view text, const std::string& name, CsvOptions optio
             const Field& f = records[r][c];
             const std::string_view s =
                 type == ValueType::string ? std::string_view(f.text) : trim(f.text);
-            const bool is_null = type == ValueType::string ? s.empty() : is_null_word(s);
+            const bool is_null =
+                type == ValueType::string ? s.empty() : is_null_word(s) || is_error_cell(s);
             if (is_null) col_out.validity[r - 1] = 0;
             if constexpr (std::is_same_v<V, StringVector>) {
               v.push_back(is_null ? std::string_view{} : s);
