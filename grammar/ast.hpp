@@ -85,6 +85,12 @@ struct RuleFile {
   std::string path;         // as given, for diagnostics
   std::string text;         // the full source
   std::vector<Statement> statements;
+  // What the lines with a syntax error were meant to declare, so that binding the
+  // statements that did parse does not report their uses as unknown: the names of
+  // `param NAME` / `let NAME` lines, and whether a metric or require line failed.
+  std::vector<std::string> unparsed_names;
+  bool unparsed_metric = false;
+  bool unparsed_require = false;
 };
 
 }  // namespace mountscreen::grammar

@@ -138,6 +138,33 @@ Failure name_expected(const char* at, const ParseState& ps, std::string message,
           std::move(hint), at, token_length(at, ps.line_end)};
 }
 
+// Characters (not bytes) in `s`, for the width of a caret underline.
+std::size_t utf8_width(std::string_view s) {
+  return static_cast<std::size_t>(std::count_if(
+      s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+}
+
+// An operator of another language where an operator may follow an operand: the
+// Unicode comparison signs, `=<` / `=>` and C's `&&` / `||` get the spelling to use.
+std::optional<Failure> foreign_operator(const char* at, const ParseState& ps) {
+  while (at < ps.line_end && (*at == ' ' || *at == '\t')) ++at;
+  const std::string_view rest(at, static_cast<std::size_t>(ps.line_end - at));
+  static constexpr std::array<std::pair<std::string_view, std::string_view>, 9> kForeign = {{
+      {"\u2264", "<="}, {"\u2265", ">="}, {"\u2260", "!="}, {"=<", "<="}, {"=>", ">="},
+      {"&&", "and"},  {"||", "or"},   {"&", "and"},   {"|", "or"}}};
+  for (const auto& [written, ours] : kForeign) {
+    if (!rest.starts_with(written)) continue;
+    const bool logical = ours == "and" || ours == "or";
+    return Failure{"rule-syntax",
+                   fmt::format("'{}' is not an operator of the rule language: write `{}`", written,
+                               ours),
+                   logical ? "conditions combine with and, or, not"
+                           : "comparisons are written < <= > >= == !=",
+                   at, utf8_width(written)};
+  }
+  return std::nullopt;
+}
+
 // ---------------------------------------------------------------------------------
 // Error types: each describes the failure at the position where it was raised.
 // They derive from pegtl::failure only so that PEGTL treats them as rules.
@@ -170,6 +197,7 @@ const char* open_paren(const ParseState& ps) {
 
 struct e_close_paren : pegtl::failure {
   static Failure describe(const char* at, const ParseState& ps) {
+    if (auto f = foreign_operator(at, ps)) return *f;
     const auto col = open_paren(ps) - ps.line_begin + 1;
     if (at >= ps.line_end) {
       return {
@@ -186,6 +214,7 @@ struct e_close_paren : pegtl::failure {
 
 struct e_close_call : pegtl::failure {
   static Failure describe(const char* at, const ParseState& ps) {
+    if (auto f = foreign_operator(at, ps)) return *f;
     const std::string_view fn = token_before(open_paren(ps), ps.line_begin);
     if (at >= ps.line_end) {
       return {"rule-unbalanced-parentheses",
@@ -336,6 +365,7 @@ struct e_statement : pegtl::failure {
 
 struct e_trailing : pegtl::failure {
   static Failure describe(const char* at, const ParseState& ps) {
+    if (auto f = foreign_operator(at, ps)) return *f;
     const std::string_view t = token_at(at, ps.line_end);
     if (t == ")") {
       return {"rule-unbalanced-parentheses", "unbalanced ')': there is no '(' to close",
@@ -806,6 +836,26 @@ Diagnostic to_diagnostic(const Failure& f, const std::string& path, std::string_
   return d;
 }
 
+// Records what a line that failed to parse was meant to declare (see RuleFile).
+void note_unparsed(const char* b, const char* e, RuleFile& file) {
+  auto word = [&](const char*& p) {
+    while (p < e && (*p == ' ' || *p == '\t')) ++p;
+    const char* start = p;
+    if (p < e && is_name_start(*p)) {
+      while (p < e && is_name_char(*p)) ++p;
+    }
+    return std::string_view(start, static_cast<std::size_t>(p - start));
+  };
+  const char* p = b;
+  const std::string_view kw = word(p);
+  if (kw == "metric") file.unparsed_metric = true;
+  if (kw == "require") file.unparsed_require = true;
+  if (kw == "param" || kw == "let") {
+    const std::string_view n = word(p);
+    if (!n.empty() && !is_keyword(n)) file.unparsed_names.emplace_back(n);
+  }
+}
+
 // Spans hold 32-bit offsets, so no limit can admit a file of 4 GiB or more.
 std::size_t effective_max_bytes(const ParseLimits& limits) {
   return std::min<std::size_t>(limits.max_file_bytes, std::numeric_limits<std::uint32_t>::max());
@@ -847,6 +897,7 @@ ParseResult parse_rules(std::string_view text, std::string path, const ParseLimi
 
     if (auto bad = check_encoding(b, e)) {
       result.diagnostics.add(to_diagnostic(*bad, path, src, line_no, line_begin, e));
+      note_unparsed(b, e, result.file);
       continue;
     }
     ParseState ps;
@@ -862,6 +913,7 @@ ParseResult parse_rules(std::string_view text, std::string path, const ParseLimi
       result.file.statements.push_back(conv.statement(*root->children.front()));
     } catch (const Failure& f) {
       result.diagnostics.add(to_diagnostic(f, path, src, line_no, line_begin, e));
+      note_unparsed(b, e, result.file);
     }
     if (nl == std::string_view::npos) break;
   }

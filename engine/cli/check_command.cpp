@@ -20,8 +20,8 @@ struct CheckOptions {
 
 int run(const CheckOptions& opt) {
   grammar::ParseResult parsed = grammar::parse_rule_file(opt.rules);
-  if (!parsed.ok()) throw InputError(std::move(parsed.diagnostics), parsed.file.text);
   if (opt.data.empty()) {
+    if (!parsed.ok()) throw InputError(std::move(parsed.diagnostics), parsed.file.text);
     std::size_t req = 0;
     for (const auto& s : parsed.file.statements) req += s.kind == grammar::StatementKind::require;
     fmt::print("{}: syntax ok, {} statements, {} requirements (give a dataset to check names)\n", opt.rules,

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <set>
 
 #include "engine/diag/suggest.hpp"
@@ -101,6 +102,7 @@ class Binder {
       catalog_[c.name] = c.numeric;
       column_names_.push_back(c.name);
     }
+    unparsed_.insert(file.unparsed_names.begin(), file.unparsed_names.end());
   }
 
   BindResult run() {
@@ -111,6 +113,8 @@ class Binder {
     std::set<std::string> labels;
     std::optional<TextSpan> metric_span;
     for (const auto& st : file_.statements) {
+      // Each statement is bound on its own: an error in one never hides another's.
+      failed_ = false;
       switch (st.kind) {
         case grammar::StatementKind::metric:
           if (metric_span) {
@@ -199,7 +203,9 @@ class Binder {
     // The metric.
     const TextSpan mspan = metric_span.value_or(TextSpan{});
     const auto it = catalog_.find(out_.metric);
-    if (it == catalog_.end()) {
+    if (!metric_span && file_.unparsed_metric) {
+      // The metric line has a syntax error, already reported.
+    } else if (it == catalog_.end()) {
       std::string hint;
       if (auto m = closest_match(out_.metric, column_names_)) hint = fmt::format("did you mean '{}'?", *m);
       else hint = "name the performance column with `metric NAME`";
@@ -209,7 +215,7 @@ class Binder {
     } else {
       out_.metric_slot = slot(out_.metric);
     }
-    if (out_.requirements.empty() && !diags_.has_errors()) {
+    if (out_.requirements.empty() && !diags_.has_errors() && !file_.unparsed_require && !unreported_) {
       Diagnostic d;
       d.code = "no-requirements";
       d.span.file = file_.path;
@@ -287,13 +293,49 @@ class Binder {
     return names;
   }
 
-  void unknown_name(const std::string& name, TextSpan span) {
-    const auto names = visible_names();
+  // `indexed`: the name was written with indices. A plain name is never an indexed
+  // family (a family needs indices), so families are no candidates for it; a plain
+  // lowercase name that matches nothing reads as a constant the file forgot to declare.
+  void unknown_name(const std::string& name, TextSpan span, bool indexed) {
+    if (unparsed_.count(name)) {
+      failed_ = true;  // declared on a line whose syntax error is reported
+      unreported_ = true;
+      return;
+    }
+    std::vector<std::string> names = visible_names();
+    if (!indexed) {
+      std::erase_if(names, [](const std::string& n) { return find_family(n) != nullptr; });
+    }
+    // A candidate that shares no letter with a short name (`m` for `q`) is no typo of it.
+    std::optional<std::string> m = closest_match(name, names);
+    const auto lower = [](std::string s) {
+      for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      return s;
+    };
+    if (m && edit_distance(name, *m) >= name.size() && lower(name) != lower(*m)) m.reset();
     std::string hint;
-    if (auto m = closest_match(name, names)) hint = fmt::format("did you mean '{}'?", *m);
-    else hint = "a name is a dataset column, a param or a let defined above; quote odd column names: \"my col\"";
+    if (m) {
+      hint = fmt::format("did you mean '{}'?", *m);
+    } else if (!indexed && std::none_of(name.begin(), name.end(), [](char c) { return c >= 'A' && c <= 'Z'; })) {
+      hint = fmt::format("declare it: `param {0} = ...` for a constant, or `let {0} = ...` for a "
+                         "quantity per setup",
+                         name);
+    } else {
+      hint = "a name is a dataset column, a param or a let defined above; quote odd column names: \"my col\"";
+    }
     if (lets_failed_.count(name)) hint = fmt::format("the let '{}' above has an error", name);
     error("unknown-name", span, fmt::format("no column, param or let '{}'", name), hint);
+  }
+
+  // Binds an operand with its own failure state and checks its type, so that the
+  // other operands are still bound and every error of a statement is reported.
+  // Sets `any_failed` when this operand failed.
+  BoundExpr operand(const Expr& c, Type want, const std::string& what, bool& any_failed) {
+    failed_ = false;
+    BoundExpr e = expect(bind_expr(c), want, c, what);
+    any_failed = any_failed || failed_;
+    failed_ = false;
+    return e;
   }
 
   BoundExpr bind_family(const Expr& e, const Family& f) {
@@ -364,7 +406,7 @@ class Binder {
             error("bad-index", e.span, fmt::format("'{}' is not an indexed family", e.name),
                   "indices apply to Gamma, Coupling, f, fd, zeta and Impurity");
           } else {
-            unknown_name(e.name, e.name_span.line ? e.name_span : e.span);
+            unknown_name(e.name, e.name_span.line ? e.name_span : e.span, true);
           }
           return {};
         }
@@ -377,7 +419,7 @@ class Binder {
           return constant(out_.params[it->second].value, Type::number, e.span);
         }
         if (auto c = column_ref(e.name, e.span)) return *c;
-        unknown_name(e.name, e.name_span.line ? e.name_span : e.span);
+        unknown_name(e.name, e.name_span.line ? e.name_span : e.span, false);
         return {};
       }
       case ExprKind::call: {
@@ -404,9 +446,13 @@ class Binder {
           return {};
         }
         std::vector<BoundExpr> args;
+        bool bad = false;
         for (const auto& c : e.children) {
-          args.push_back(expect(bind_expr(c), Type::number, c, fmt::format("an argument of {}()", fn->name)));
-          if (failed_) return {};
+          args.push_back(operand(c, Type::number, fmt::format("an argument of {}()", fn->name), bad));
+        }
+        if (bad) {
+          failed_ = true;
+          return {};
         }
         if (fn->max_args < 0 && args.size() > 2) {
           // min/max of many: a left fold of binary nodes.
@@ -447,10 +493,13 @@ class Binder {
         const bool logical = e.op == "and" || e.op == "or";
         const Type want = logical ? Type::boolean : Type::number;
         const std::string what = fmt::format("each side of '{}'", e.op);
-        BoundExpr a = expect(bind_expr(e.children[0]), want, e.children[0], what);
-        if (failed_) return {};
-        BoundExpr b = expect(bind_expr(e.children[1]), want, e.children[1], what);
-        if (failed_) return {};
+        bool bad = false;
+        BoundExpr a = operand(e.children[0], want, what, bad);
+        BoundExpr b = operand(e.children[1], want, what, bad);
+        if (bad) {
+          failed_ = true;
+          return {};
+        }
         Op op = Op::add;
         if (e.op == "+") op = Op::add;
         else if (e.op == "-") op = Op::sub;
@@ -468,9 +517,11 @@ class Binder {
       }
       case ExprKind::compare: {
         std::vector<BoundExpr> operands;
-        for (const auto& c : e.children) {
-          operands.push_back(expect(bind_expr(c), Type::number, c, "each side of a comparison"));
-          if (failed_) return {};
+        bool bad = false;
+        for (const auto& c : e.children) operands.push_back(operand(c, Type::number, "each side of a comparison", bad));
+        if (bad) {
+          failed_ = true;
+          return {};
         }
         BoundExpr result;
         for (std::size_t i = 0; i + 1 < operands.size() && i < e.ops.size(); ++i) {
@@ -525,6 +576,8 @@ class Binder {
   std::map<std::string, std::size_t> params_;
   std::map<std::string, BoundExpr> lets_;
   std::set<std::string> lets_failed_;
+  std::set<std::string> unparsed_;  // declared on lines with a syntax error
+  bool unreported_ = false;         // a use of one of them failed a statement
   std::map<std::string, int> slots_;
   RuleSet out_;
   Diagnostics diags_;
@@ -535,6 +588,16 @@ class Binder {
 
 BindResult bind(const grammar::RuleFile& file, const std::vector<ColumnInfo>& columns, const BindOptions& options) {
   return Binder(file, columns, options).run();
+}
+
+BindResult bind(const grammar::ParseResult& parsed, const std::vector<ColumnInfo>& columns,
+                const BindOptions& options) {
+  if (parsed.ok()) return bind(parsed.file, columns, options);
+  BindResult r;
+  r.diagnostics = parsed.diagnostics;
+  // An unreadable or oversized file has no text whose statements could be bound.
+  if (!parsed.file.text.empty()) r.diagnostics.append(bind(parsed.file, columns, options).diagnostics);
+  return r;
 }
 
 }  // namespace mountscreen::expr

@@ -19,6 +19,7 @@
 
 #include "engine/diag/diagnostic.hpp"
 #include "engine/expr/bound.hpp"
+#include "grammar/parser.hpp"
 
 namespace mountscreen::expr {
 
@@ -38,6 +39,13 @@ struct BindResult {
 };
 
 BindResult bind(const grammar::RuleFile& file, const std::vector<ColumnInfo>& columns,
+                const BindOptions& options = {});
+
+// Binds what parsed, even when some lines did not: the diagnostics are the syntax
+// errors of `parsed` followed by the binding errors of the statements that did parse
+// (uses of what a failed line declared are not reported again); `rules` is present
+// only when there is neither.
+BindResult bind(const grammar::ParseResult& parsed, const std::vector<ColumnInfo>& columns,
                 const BindOptions& options = {});
 
 // The column an indexed family resolves to, e.g. ("Gamma", {5,1,5}) -> "Gamma_RY_TX_RY";

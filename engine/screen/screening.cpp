@@ -15,9 +15,9 @@ namespace mountscreen::screen {
 
 expr::RuleSet load_rules(const std::string& path, const Dataset& data,
                          const expr::BindOptions& options) {
-  grammar::ParseResult parsed = grammar::parse_rule_file(path);
-  if (!parsed.ok()) throw InputError(std::move(parsed.diagnostics), parsed.file.text);
-  expr::BindResult bound = expr::bind(parsed.file, data.columns(), options);
+  // Binding errors of the lines that parsed are reported with the syntax errors.
+  const grammar::ParseResult parsed = grammar::parse_rule_file(path);
+  expr::BindResult bound = expr::bind(parsed, data.columns(), options);
   if (!bound.rules) throw InputError(std::move(bound.diagnostics), parsed.file.text);
   return std::move(*bound.rules);
 }

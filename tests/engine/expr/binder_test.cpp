@@ -111,6 +111,59 @@ TEST(Binder, SeveralErrorsInOneRun) {
   EXPECT_EQ(r.diagnostics.size(), 3u);
 }
 
+TEST(Binder, EveryUnknownNameOfAStatementIsReported) {
+  const BindResult r = bind_text("require line: EA_CG_Z <= m*Gama[5][1][5] + q\n");
+  ASSERT_EQ(r.diagnostics.size(), 4u) << render_text(r.diagnostics);
+  const auto& d = r.diagnostics.items();
+  EXPECT_EQ(d[0].message, "no column, param or let 'EA_CG_Z'");
+  EXPECT_EQ(d[0].hint, "did you mean 'EA_CG_z'?");
+  EXPECT_EQ(d[1].message, "no column, param or let 'm'");
+  EXPECT_EQ(d[2].message, "no column, param or let 'Gama'");
+  EXPECT_EQ(d[2].hint, "did you mean 'Gamma'?");
+  EXPECT_EQ(d[3].message, "no column, param or let 'q'");
+  for (const auto& e : d) EXPECT_EQ(e.code, "unknown-name");
+}
+
+TEST(Binder, AnUndeclaredConstantIsToldToDeclareIt) {
+  // 'q' is one edit from the family 'f', but a family needs indices: the hint is the
+  // declaration the rule file lacks.
+  const Diagnostic d = only_error(bind_text("require line: EA_CG_z <= q\n"));
+  EXPECT_EQ(d.code, "unknown-name");
+  EXPECT_EQ(d.hint.rfind("declare it: `param q = ...`", 0), 0u) << d.hint;
+  // Nor is another one-letter name a typo of it.
+  const Diagnostic m = only_error(bind_text("param q = 1\nrequire line: EA_CG_z <= m + q\n"));
+  EXPECT_EQ(m.hint.rfind("declare it: `param m = ...`", 0), 0u) << m.hint;
+  // A name with indices still gets the family it resembles.
+  EXPECT_EQ(only_error(bind_text("require a: zta[1] < 1\n")).hint, "did you mean 'zeta'?");
+  // A column that differs only in case is still suggested.
+  EXPECT_EQ(only_error(bind_text("require a: vdv < 1\n")).hint, "did you mean 'VDV'?");
+}
+
+TEST(Binder, EachStatementIsBoundOnItsOwn) {
+  // A not-a-condition (or a param error) does not hide the errors of the next lines.
+  const BindResult r = bind_text(
+      "require a: EA_CG_z + 1\nrequire b: (EA_CG_z < 1) + 2 < 3\nparam p = EA_CG_z\nrequire c: EA_CG_z and f[1] < 1\n");
+  std::vector<std::string> codes;
+  for (const auto& d : r.diagnostics) codes.push_back(d.code);
+  EXPECT_EQ(codes, (std::vector<std::string>{"not-a-condition", "type-mismatch", "param-not-constant",
+                                             "type-mismatch"}));
+}
+
+TEST(Binder, StatementsThatParsedAreBoundDespiteASyntaxError) {
+  const grammar::ParseResult p = grammar::parse_rules(
+      "param q = 1 +\nrequire a: EA_CG_z < q\nrequire b: EA_CG < 1\nlet = 2\n", "t.req");
+  ASSERT_FALSE(p.ok());
+  const BindResult r = expr::bind(p, columns());
+  EXPECT_FALSE(r.rules);
+  std::vector<std::string> codes;
+  for (const auto& d : r.diagnostics) codes.push_back(d.code + "@" + std::to_string(d.span.line));
+  // q's line failed, so its use is not reported again; EA_CG on line 3 is.
+  EXPECT_EQ(codes, (std::vector<std::string>{"rule-syntax@1", "rule-syntax@4", "unknown-name@3"}));
+  // A failed require line is no reason to report `no-requirements`.
+  const grammar::ParseResult only_bad = grammar::parse_rules("require a: EA_CG_z <=\n", "t.req");
+  EXPECT_EQ(expr::bind(only_bad, columns()).diagnostics.size(), 1u);
+}
+
 TEST(Binder, LetsAreSubstitutedAndChainsBecomeConjunctions) {
   const BindResult r = bind_text("let e = EA_CG_z - 10\nrequire a: 0 <= e <= 40\n");
   ASSERT_TRUE(r.rules);

@@ -90,12 +90,21 @@ TEST(GoldenRules, EveryCase) {
         load_rules(req, data);
         ADD_FAILURE() << "expected error " << code;
       } catch (const InputError& e) {
-        const Diagnostic& d = e.diagnostics().items().at(0);
-        EXPECT_EQ(d.code, code) << render_text(e.diagnostics(), e.source_text());
-        EXPECT_EQ(std::to_string(d.span.line) + ":" + std::to_string(d.span.column), pos)
-            << render_text(e.diagnostics(), e.source_text());
+        // Every diagnostic, in order: one `expect error CODE LINE:COL` line each.
+        const auto& items = e.diagnostics().items();
+        const std::string all = render_text(e.diagnostics(), e.source_text());
+        ASSERT_EQ(items.size(), c.expect.size()) << all;
+        for (std::size_t k = 0; k < items.size(); ++k) {
+          std::istringstream want(c.expect[k]);
+          std::string kind;
+          want >> kind >> code >> pos;
+          EXPECT_EQ(kind, "error") << c.expect[k];
+          EXPECT_EQ(items[k].code, code) << all;
+          EXPECT_EQ(std::to_string(items[k].span.line) + ":" + std::to_string(items[k].span.column), pos)
+              << all;
+        }
         if (!c.message.empty()) {
-          EXPECT_EQ(d.message, c.message);
+          EXPECT_EQ(items.at(0).message, c.message);
         }
       }
       continue;
