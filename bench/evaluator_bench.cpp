@@ -21,7 +21,7 @@
 //   BM_BinnedThresholds  every threshold of the report from those bins
 //                    (screen::BinnedMetric): counts, the limit, the switch-over and
 //                    BT/AT-I/BT-E at both, one gathering pass; items = rows.
-// The target: >= 500 M row-comparisons/s per core for this rule.
+// The target (docs/benchmarks.md): >= 500 M row-comparisons/s per core for this rule.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

@@ -13,9 +13,9 @@
 // at least as many CPUs as the run has tasks: the scheduler otherwise often woke the
 // pool thread on the caller's CPU and left the two sharing it for several
 // milliseconds (per-event CPU timelines: a median 7.7 ms of a 20 ms screen, and a
-// thread migrated in 26 of 40 runs). Pinned, a 1,000,000-row screen's median went from
-// 23.3 to 19.8 ms as a fresh process and from 17.9 to 14.4 ms in process
-// (docs/benchmarks.md, session 8).
+// thread migrated in 26 of 40 runs). Pinned, a 1,000,000-row screen's median is 19.8 ms
+// as a fresh process against 23.3 ms unpinned, and 14.4 against 17.9 ms in process
+// (docs/benchmarks.md, "Screening").
 #pragma once
 
 #include <cstddef>

@@ -365,7 +365,7 @@ std::vector<Leaf> leaves_of(const Footer& footer, const std::string& file) {
 // ---- column chunk decoding ----
 
 // Scratch buffers reused from chunk to chunk and row group to row group: fresh
-// multi-megabyte buffers cost a page fault per 4 KiB on every use, which used to be
+// multi-megabyte buffers cost a page fault per 4 KiB on every use, which would be
 // most of the time spent reading.
 struct Workspace {
   // Grown with an eighth of headroom: the column chunks of one file, a few percent

@@ -467,7 +467,7 @@ TEST(BadInput, CorruptThrift) {
 
 // ---- column chunks parsed on first use (footer.hpp) ----
 // At open the footer's ColumnChunk structs are only skipped; each is parsed when it is
-// first used. What a parse of the whole footer at open used to find must still be
+// first used. What a parse of the whole footer at open would find must still be
 // found, with the same code, message and offset: structural damage and a missing
 // meta_data at open, the rest when the chunk is read.
 
@@ -512,7 +512,7 @@ Diagnostic whole_footer_error(const std::string& file, const std::string& path) 
 TEST(BadInput, CorruptChunkOfAnUnreadColumnFailsOnlyWhenRead) {
   // y's chunk in row group 1: file_offset (field 2) an i32 instead of an i64. Well-formed
   // Thrift, so the file opens and everything else reads; y of row group 1 fails with the
-  // error that opening the file used to raise.
+  // error that a parse of the whole footer at open would raise.
   std::string bytes = two_columns();
   const std::size_t at = footer_at(bytes) + chunk_span(bytes, 1, 1).offset;
   ASSERT_EQ(bytes[at], '\x26');  // delta 2, i64
