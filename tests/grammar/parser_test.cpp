@@ -324,6 +324,24 @@ TEST(ParserDocs, EveryErrorCodeIsInTheCatalogue) {
   EXPECT_GE(n, 12u);
 }
 
+// The shipped rule file that the docs walk through is quoted as it is, so the two
+// cannot drift apart (and it parses).
+TEST(ParserDocs, ShippedNewRuleIsQuotedVerbatim) {
+  const auto read = [](const std::string& rel) {
+    std::ifstream in(std::filesystem::path(MOUNTSCREEN_SOURCE_DIR) / rel);
+    std::ostringstream buf;
+    buf << in.rdbuf();
+    return buf.str();
+  };
+  const std::string rules = read("rules/new.req");
+  ASSERT_FALSE(rules.empty());
+  EXPECT_TRUE(parse_rules(rules, "new.req").ok());
+  for (const char* doc : {"docs/rule-language.md", "docs/physics.md"}) {
+    EXPECT_NE(read(doc).find("```\n" + rules + "```"), std::string::npos)
+        << doc << " does not quote rules/new.req as it is";
+  }
+}
+
 // Every input the fuzzer ever crashed on stays here and must parse without crashing.
 TEST(ParserCrashes, ReplayFuzzerFindings) {
   const auto dir = std::filesystem::path(MOUNTSCREEN_SOURCE_DIR) / "tests" / "grammar" / "crashes";

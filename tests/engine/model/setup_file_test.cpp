@@ -235,5 +235,35 @@ TEST(SetupFilePlausibility, StiffnessInNewtonsPerMetreRaisesTheFrequencies) {
   EXPECT_NE(high.items()[0].hint.find("N/m"), std::string::npos);
 }
 
+TEST(SetupFileDocs, EverySamplingKeyAndWarningIsDocumented) {
+  const auto read = [](const std::string& rel) {
+    std::ifstream in(std::string(MOUNTSCREEN_SOURCE_DIR) + "/" + rel);
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  const std::string doc = read("docs/setup-file.md");
+  const std::string errors = read("docs/errors.md");
+  for (const char* key : {"`method`", "`n`", "`seed`", "`vary.stiffness`", "`vary.damping`",
+                          "`vary.position`", "`stiffness_x`", "`damping_x`", "`position_x`",
+                          "`<mount>_kx`", "`<mount>_cx`", "`<mount>_x`", "[sampling.mount."}) {
+    EXPECT_NE(doc.find(key), std::string::npos) << key;
+  }
+  // Each key the parser accepts parses, with the documented meaning.
+  const mountscreen::Setup s = parse_setup(std::string(kValid) +
+                                               "[sampling]\nmethod = \"lhs\"\nn = 8\nseed = 3\n"
+                                               "vary.stiffness = 0.2\nvary.damping = 0\nvary.position = 5\n"
+                                               "[sampling.mount.engine]\nstiffness_z = [300.0, 600.0]\n"
+                                               "damping_y = false\n",
+                                           "t.toml");
+  EXPECT_EQ(s.sampling.method, SamplingMethod::lhs);
+  EXPECT_EQ(s.sampling.n, 8u);
+  EXPECT_EQ(s.sampling.vary_position_mm, 5.0);
+  ASSERT_EQ(s.sampling.overrides.size(), 2u);
+  for (const char* code : {"setup-implausible-mass", "setup-implausible-inertia",
+                           "setup-implausible-position", "setup-implausible-frequency"}) {
+    EXPECT_NE(errors.find(std::string("| `") + code + "` |"), std::string::npos) << code;
+    EXPECT_NE(doc.find(code), std::string::npos) << code;
+  }
+}
+
 }  // namespace
 }  // namespace mountscreen
