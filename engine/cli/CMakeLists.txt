@@ -9,7 +9,9 @@ add_executable(screen
   tune_command.cpp
   check_command.cpp
   inspect_command.cpp
-  convert_command.cpp)
+  convert_command.cpp
+  output_format.cpp
+  one_setup.cpp)
 target_link_libraries(screen PRIVATE nlohmann_json::nlohmann_json
   mountscreen_analysis mountscreen_generate mountscreen_screen mountscreen_report mountscreen_io mountscreen_diag CLI11::CLI11 mountscreen_fmt mountscreen_options mountscreen_memory)
 target_compile_definitions(screen PRIVATE MOUNTSCREEN_VERSION="${PROJECT_VERSION}")

@@ -39,17 +39,21 @@ std::string render_json(const Analysis& a) {
   return out;
 }
 
+// A value that rounds to zero is written without a sign: a participation of
+// -1e-17 % is a rounding residue, and "-0.00" in a table reads like a finding.
 std::string fixed(double x, int decimals, int width) {
   if (std::isnan(x)) return fmt::format("{:>{}}", "-", width);
-  return fmt::format("{:>{}.{}f}", x, width, decimals);
+  std::string s = fmt::format("{:.{}f}", x, decimals);
+  if (s.front() == '-' && s.find_first_of("123456789") == std::string::npos) s.erase(0, 1);
+  return fmt::format("{:>{}}", s, width);
 }
 
 std::string render_text(const Setup& setup, const Analysis& a) {
   namespace q = quantity;
   const Excitation& ex = setup.excitation;
   std::string out;
-  out += fmt::format("Setup   {} ({} mounts, mass {} kg)\n", setup.source_name,
-                     setup.mounts.size(), setup.powertrain.mass_kg);
+  out += fmt::format("Setup   {} ({}, mass {} kg)\n", setup.source_name,
+                     count_of(setup.mounts.size(), "mount"), setup.powertrain.mass_kg);
   out += fmt::format("Status  {}", to_string(a.status));
   if (a.status == Status::ok) {
     out += fmt::format("  (damped modes: {}; eigenvector condition {:.3g})",

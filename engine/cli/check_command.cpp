@@ -1,11 +1,13 @@
 // `screen check RULES [DATA]`: parse (and, with a dataset, bind) a rule file without
-// screening; prints what the rule set reads, or its diagnostics.
+// screening; prints what the rule set reads, or its diagnostics. With a setup file
+// (.toml) instead of a dataset: the rule set judged on that setup (one_setup.hpp).
 #include <fmt/format.h>
 
 #include <cstdio>
 #include <memory>
 
 #include "engine/cli/commands.hpp"
+#include "engine/cli/one_setup.hpp"
 #include "engine/screen/screening.hpp"
 #include "grammar/parser.hpp"
 
@@ -24,10 +26,11 @@ int run(const CheckOptions& opt) {
   if (opt.data.empty()) {
     std::size_t req = 0;
     for (const auto& s : parsed.file.statements) req += s.kind == grammar::StatementKind::require;
-    fmt::print("{}: syntax ok, {} statements, {} requirements (give a dataset to check names)\n", opt.rules,
-               parsed.file.statements.size(), req);
+    fmt::print("{}: syntax ok, {}, {} (give a dataset to check names)\n", opt.rules,
+               count_of(parsed.file.statements.size(), "statement"), count_of(req, "requirement"));
     return kExitOk;
   }
+  if (is_setup_file(opt.data)) return screen_one_setup(opt.rules, opt.data, {}, opt.format == "json");
   const screen::Dataset data = screen::Dataset::open(opt.data);
   const expr::RuleSet rs = screen::load_rules(opt.rules, data);
   fmt::print("{}: ok against {}\n", opt.rules, opt.data);
@@ -44,7 +47,11 @@ void add_check_command(CLI::App& app, Dispatch& dispatch) {
   auto opt = std::make_shared<CheckOptions>();
   CLI::App* sub = app.add_subcommand("check", "Parse a rule file, and bind it to a dataset's columns if one is given");
   sub->add_option("rules", opt->rules, "Rule file (.req)")->required();
-  sub->add_option("data", opt->data, "Dataset whose columns the names must match (optional)");
+  sub->add_option("data", opt->data,
+                  "Dataset whose columns the names must match, or a setup file (.toml) to judge "
+                  "(optional)");
+  sub->add_option("--format", opt->format, "text (default) or json, for a setup file")
+      ->check(CLI::IsMember({"text", "json"}));
   sub->callback([opt, &dispatch] { dispatch.run = [opt] { return run(*opt); }; });
 }
 

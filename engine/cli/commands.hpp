@@ -5,13 +5,21 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <functional>
+#include <string>
 
 namespace mountscreen::cli {
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitFailure = 1;
 inline constexpr int kExitBadInput = 2;
+
+// "1 thread", "2 threads": `n` and the noun in the number it needs.
+inline std::string count_of(std::uint64_t n, const std::string& singular,
+                            const std::string& plural = {}) {
+  return std::to_string(n) + " " + (n == 1 ? singular : plural.empty() ? singular + "s" : plural);
+}
 
 // Filled by the subcommand that was selected on the command line.
 struct Dispatch {

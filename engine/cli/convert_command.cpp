@@ -1,15 +1,22 @@
-// `screen convert IN OUT.parquet [--compression zstd|snappy|none] [--row-group-size N]`:
-// CSV or Parquet in, Parquet out, keeping column names, types, annotations,
-// nullability and every value. Parquet input is streamed one row group at a time.
-#include <fmt/core.h>
+// `screen convert IN OUT.parquet|OUT.csv [--columns A,B,...] [--compression zstd|snappy|none]
+//                  [--row-group-size N]`: CSV or Parquet in, Parquet or CSV out (by OUT's
+// extension). Parquet out keeps column names, types, annotations, nullability and every
+// value; CSV out is RFC 4180 (engine/io/csv/csv_writer.hpp). Parquet input is streamed
+// one row group at a time.
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "engine/cli/commands.hpp"
+#include "engine/cli/output_format.hpp"
+#include "engine/diag/diagnostic.hpp"
+#include "engine/diag/suggest.hpp"
 #include "engine/io/csv/csv_reader.hpp"
+#include "engine/io/csv/csv_writer.hpp"
 #include "engine/io/parquet/reader.hpp"
 #include "engine/io/parquet/writer.hpp"
 
@@ -18,59 +25,115 @@ namespace mountscreen::cli {
 namespace {
 struct ConvertOptions {
   std::string input, output;
+  std::vector<std::string> columns;  // empty: every column
   io::parquet::Compression compression = io::parquet::Compression::zstd;
   std::size_t row_group_rows = 0;  // 0: keep the input's row groups (CSV: 128 Ki)
 };
 
+// The positions in `schema` of the --columns names, in the order given; every
+// column when none is given.
+std::vector<std::size_t> pick_columns(const std::vector<std::string>& names,
+                                      const std::vector<io::ColumnDescriptor>& schema,
+                                      const std::string& input) {
+  std::vector<std::size_t> out;
+  if (names.empty()) {
+    for (std::size_t i = 0; i < schema.size(); ++i) out.push_back(i);
+    return out;
+  }
+  std::vector<std::string> all;
+  for (const auto& d : schema) all.push_back(d.name);
+  Diagnostics problems;
+  for (const auto& name : names) {
+    const auto it = std::find(all.begin(), all.end(), name);
+    if (it != all.end()) {
+      out.push_back(static_cast<std::size_t>(it - all.begin()));
+      continue;
+    }
+    Diagnostic d;
+    d.code = "convert-unknown-column";
+    d.message = fmt::format("--columns: no column '{}' in {}", name, input);
+    const auto m = closest_match(name, all);
+    d.hint = m ? fmt::format("did you mean '{}'?", *m) : "`screen inspect` lists the columns";
+    problems.add(std::move(d));
+  }
+  if (!problems.empty()) throw InputError(std::move(problems));
+  return out;
+}
+
+io::Table project(io::Table t, const std::vector<std::size_t>& columns) {
+  io::Table out;
+  out.num_rows = t.num_rows;
+  for (const std::size_t c : columns) out.columns.push_back(std::move(t.columns[c]));
+  return out;
+}
+
+std::vector<io::ColumnDescriptor> project(const std::vector<io::ColumnDescriptor>& schema,
+                                          const std::vector<std::size_t>& columns) {
+  std::vector<io::ColumnDescriptor> out;
+  for (const std::size_t c : columns) out.push_back(schema[c]);
+  return out;
+}
+
 int run_convert(const ConvertOptions& o) {
+  const TableFormat format = table_format(o.output, "OUT");
   io::parquet::WriterOptions w;
   w.compression = o.compression;
   w.row_group_rows = o.row_group_rows ? o.row_group_rows : std::size_t{128 * 1024};
   const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
   w.threads = threads;
+  std::size_t rows = 0, columns = 0;
   if (io::csv::looks_like_csv(o.input)) {
-    const io::Table t = io::csv::read_csv(o.input);
-    io::parquet::ParquetWriter writer(o.output, t.schema(), w);
-    writer.write(t);
-    writer.close();
-    fmt::print(stderr, "wrote {} rows × {} columns to {}\n", t.num_rows, t.columns.size(),
-               o.output);
-    return kExitOk;
+    io::Table t = io::csv::read_csv(o.input);
+    const auto picked = pick_columns(o.columns, t.schema(), o.input);
+    t = project(std::move(t), picked);
+    TableOutput out(o.output, format, t.schema(), w);
+    out.write(t, false);
+    out.close();
+    rows = t.num_rows;
+    columns = t.columns.size();
+  } else {
+    io::parquet::ReaderOptions ro;
+    ro.threads = threads;
+    const auto reader = io::parquet::ParquetReader::open(o.input, ro);
+    const auto picked = pick_columns(o.columns, reader.schema(), o.input);
+    for (const auto& kv : reader.key_value_metadata()) {
+      if (kv.value) w.key_value_metadata.emplace_back(kv.key, *kv.value);
+    }
+    const bool keep_groups = o.row_group_rows == 0;
+    if (keep_groups) w.row_group_rows = std::size_t{1} << 40;
+    TableOutput out(o.output, format, project(reader.schema(), picked), w);
+    for (std::size_t g = 0; g < reader.num_row_groups(); ++g) {
+      out.write(reader.read_row_group(g, picked), keep_groups);
+    }
+    out.close();
+    rows = static_cast<std::size_t>(reader.num_rows());
+    columns = picked.size();
   }
-  io::parquet::ReaderOptions ro;
-  ro.threads = threads;
-  const auto reader = io::parquet::ParquetReader::open(o.input, ro);
-  for (const auto& kv : reader.key_value_metadata()) {
-    if (kv.value) w.key_value_metadata.emplace_back(kv.key, *kv.value);
-  }
-  const bool keep_groups = o.row_group_rows == 0;
-  if (keep_groups) w.row_group_rows = std::size_t{1} << 40;
-  io::parquet::ParquetWriter writer(o.output, reader.schema(), w);
-  for (std::size_t g = 0; g < reader.num_row_groups(); ++g) {
-    writer.write(reader.read_row_group(g));
-    if (keep_groups) writer.end_row_group();
-  }
-  writer.close();
-  fmt::print(stderr, "wrote {} rows × {} columns to {}\n", reader.num_rows(),
-             reader.schema().size(), o.output);
+  fmt::print(stderr, "wrote {} × {} to {}\n", count_of(rows, "row"), count_of(columns, "column"),
+             o.output);
   return kExitOk;
 }
 }  // namespace
 
 void add_convert_command(CLI::App& app, Dispatch& dispatch) {
   auto opts = std::make_shared<ConvertOptions>();
-  CLI::App* cmd = app.add_subcommand("convert", "Convert a CSV or Parquet dataset to Parquet");
+  CLI::App* cmd = app.add_subcommand(
+      "convert", "Convert a CSV or Parquet dataset to Parquet or CSV (by OUT's extension)");
   cmd->add_option("IN", opts->input, "CSV file, Parquet file or directory of part files")
       ->required();
-  cmd->add_option("OUT", opts->output, "Parquet file to write (atomically)")->required();
+  cmd->add_option("OUT", opts->output, "File to write (atomically): OUT.parquet or OUT.csv")
+      ->required();
+  cmd->add_option("--columns", opts->columns, "Write only these columns, in this order: A,B,...")
+      ->delimiter(',')
+      ->type_name("A,B,...");
   const std::map<std::string, io::parquet::Compression> codecs{
       {"zstd", io::parquet::Compression::zstd},
       {"snappy", io::parquet::Compression::snappy},
       {"none", io::parquet::Compression::none}};
-  cmd->add_option("--compression", opts->compression, "Page compression (default zstd)")
+  cmd->add_option("--compression", opts->compression, "Parquet page compression (default zstd)")
       ->transform(CLI::CheckedTransformer(codecs, CLI::ignore_case));
   cmd->add_option("--row-group-size", opts->row_group_rows,
-                  "Rows per row group (default: those of a Parquet input; 131072 for CSV)")
+                  "Parquet rows per row group (default: those of a Parquet input; 131072 for CSV)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30));
   cmd->callback([opts, &dispatch] { dispatch.run = [opts] { return run_convert(*opts); }; });
 }

@@ -1,4 +1,4 @@
-// `screen generate SETUP.toml [-n N] [--seed S] [--method M] [-o OUT.parquet]
+// `screen generate SETUP.toml [-n N] [--seed S] [--method M] [-o OUT.parquet|OUT.csv]
 //                  [--threads T] [--rows B:E] [--compression C] [--row-group-size R] [--quiet]`
 #include <fmt/format.h>
 #include <unistd.h>
@@ -12,7 +12,9 @@
 #include <string>
 
 #include "engine/cli/commands.hpp"
+#include "engine/cli/output_format.hpp"
 #include "engine/generate/generator.hpp"
+#include "engine/io/parquet/reader.hpp"
 #include "engine/model/setup_file.hpp"
 
 namespace mountscreen::cli {
@@ -68,6 +70,19 @@ class ProgressBar {
   Clock::time_point start_, last_;
 };
 
+// Copies the Parquet file `from` into the CSV file `to`, one row group at a time, and
+// removes `from` (also when the copy fails).
+void copy_as_csv(const std::string& from, const std::string& to) {
+  struct Remove {
+    const std::string& path;
+    ~Remove() { std::remove(path.c_str()); }
+  } remove{from};
+  const auto reader = io::parquet::ParquetReader::open(from);
+  TableOutput csv(to, TableFormat::csv, reader.schema());
+  for (std::size_t g = 0; g < reader.num_row_groups(); ++g) csv.write(reader.read_row_group(g));
+  csv.close();
+}
+
 int run(const GenerateCliOptions& opt) {
   const Setup setup = load_setup_file(opt.setup_path);
   SamplingSpec spec = setup.sampling;
@@ -106,6 +121,9 @@ int run(const GenerateCliOptions& opt) {
 
   std::string out = opt.output;
   if (out.empty()) out = std::filesystem::path(opt.setup_path).replace_extension(".parquet").string();
+  // CSV: the Parquet dataset is generated beside the target, then copied into it.
+  const bool csv = table_format(out, "-o") == TableFormat::csv;
+  const std::string dataset = csv ? fmt::format("{}.tmp-{}.parquet", out, ::getpid()) : out;
 
   if (spec.method == SamplingMethod::sobol && (spec.n & (spec.n - 1)) != 0 && !opt.quiet) {
     std::uint64_t p = 1;
@@ -120,17 +138,19 @@ int run(const GenerateCliOptions& opt) {
   auto previous = std::signal(SIGINT, on_interrupt);
   generate::Summary s;
   try {
-    s = generate::generate(setup, spec, out, g);
+    s = generate::generate(setup, spec, dataset, g);
   } catch (const generate::Cancelled&) {
     std::signal(SIGINT, previous);
     fmt::print(stderr, "\nscreen generate: interrupted; no output written\n");
     return kExitFailure;
   }
   std::signal(SIGINT, previous);
+  if (csv) copy_as_csv(dataset, out);
 
   if (!opt.quiet) {
-    fmt::print("wrote {} ({} rows [{}, {}) of {} {} setups, seed {}; {} threads)\n", out, s.rows,
-               g.begin, g.end, spec.n, to_string(spec.method), spec.seed, s.threads);
+    fmt::print("wrote {} ({} [{}, {}) of {} {} setups, seed {}; {})\n", out,
+               count_of(s.rows, "row"), g.begin, g.end, spec.n, to_string(spec.method), spec.seed,
+               count_of(static_cast<std::uint64_t>(s.threads), "thread"));
     for (int st = 0; st < kStatusCount; ++st) {
       if (s.rows_by_status[st] > 0 || st == 0) {
         fmt::print("  {:<16} {}\n", to_string(static_cast<Status>(st)), s.rows_by_status[st]);
@@ -149,7 +169,8 @@ void add_generate_command(CLI::App& app, Dispatch& dispatch) {
   CLI::App* sub = app.add_subcommand(
       "generate", "Sample setups around a nominal design, analyse each, write a Parquet dataset");
   sub->add_option("setup", opt->setup_path, "Setup file with an optional [sampling] table")->required();
-  sub->add_option("-o,--output", opt->output, "Output Parquet file (default: SETUP with .parquet)");
+  sub->add_option("-o,--output", opt->output,
+                  "Output file, OUT.parquet or OUT.csv (default: SETUP with .parquet)");
   sub->add_option("-n", opt->n, "Number of setups in the design (overrides [sampling] n)");
   sub->add_option("--seed", opt->seed, "Seed (overrides [sampling] seed)");
   sub->add_option("--method", opt->method, "mc, lhs or sobol (overrides [sampling] method)")

@@ -1,14 +1,16 @@
-#include <fmt/core.h>
+#include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
 #include "engine/cli/commands.hpp"
 #include "engine/diag/diagnostic.hpp"
+#include "engine/diag/suggest.hpp"
 
 namespace {
 
@@ -37,6 +39,33 @@ const Command* find_command(const std::string& name) {
   return nullptr;
 }
 
+// A first word that names no subcommand is a rule file (`screen RULES DATA`) unless it
+// looks like a mistyped command: a bare word (no '.', no '/') that is no existing file.
+bool looks_like_command(const std::string& word) {
+  if (word.empty() || word[0] == '-') return false;
+  if (word.find_first_of("./") != std::string::npos) return false;
+  std::error_code ec;
+  return !std::filesystem::exists(word, ec);
+}
+
+mountscreen::Diagnostic unknown_command(const std::string& word) {
+  std::vector<std::string> names;
+  for (const Command& c : kCommands) names.emplace_back(c.name);
+  names.emplace_back("help");
+  mountscreen::Diagnostic d;
+  d.code = "unknown-command";
+  d.candidates = names;
+  d.message = fmt::format("unknown command '{}'", word);
+  if (const auto m = mountscreen::closest_match(word, names)) {
+    d.message += fmt::format("; did you mean '{}'?", *m);
+  }
+  names.pop_back();
+  d.hint = fmt::format("the commands are {}; `screen help` describes them, and `screen RULES DATA` "
+                       "screens a dataset",
+                       fmt::join(names, ", "));
+  return d;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -49,6 +78,16 @@ int main(int argc, char** argv) {
   // `screen RULES DATA ...` is short for `screen run RULES DATA ...`: when the first
   // argument is neither an option nor a subcommand, insert `run`.
   std::vector<std::string> args(argv + 1, argv + argc);
+  // `screen help [CMD]` is `screen [CMD] --help`.
+  if (!args.empty() && args[0] == "help") {
+    args.erase(args.begin());
+    if (args.size() > 1) args.resize(1);
+    args.emplace_back("--help");
+  }
+  if (!args.empty() && find_command(args[0]) == nullptr && looks_like_command(args[0])) {
+    std::fputs(render_text(unknown_command(args[0])).c_str(), stderr);
+    return cli::kExitBadInput;
+  }
   if (!args.empty() && !args[0].empty() && args[0][0] != '-' && find_command(args[0]) == nullptr) {
     args.insert(args.begin(), "run");
   }

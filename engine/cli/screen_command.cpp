@@ -1,45 +1,104 @@
 // `screen RULES DATA [--limit VALUE | --limit-from REF.req [--percentile P]]
-//        [--set NAME=VALUE]... [--format text|json] [--explain OUT.parquet|csv]
+//        [--set [FILE:]NAME=VALUE]... [--format text|json] [--explain OUT.parquet|csv]
 //        [--report OUT.html [--scatter X,Y]...]`
 // (also `screen run RULES DATA ...`), and
 // `screen compare A.req B.req ... DATA [--limit VALUE | --limit-from REF.req] ...`.
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <map>
+#include <set>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "engine/cli/commands.hpp"
+#include "engine/cli/one_setup.hpp"
+#include "engine/cli/output_format.hpp"
 #include "engine/cli/screen_options.hpp"
 #include "engine/io/output_file.hpp"
 #include "engine/report/report.hpp"
 #include "engine/screen/screening.hpp"
 #include "engine/screen/worker_pool.hpp"
+#include "grammar/parser.hpp"
 
 namespace mountscreen::cli {
 
-std::map<std::string, double> parse_sets(const std::vector<std::string>& sets) {
-  std::map<std::string, double> out;
+namespace {
+
+// The names of the params a rule file declares; none when it does not parse (loading
+// it reports why).
+std::set<std::string> declared_params(const std::string& path) {
+  std::set<std::string> out;
+  const grammar::ParseResult parsed = grammar::parse_rule_file(path);
+  for (const auto& st : parsed.file.statements) {
+    if (st.kind == grammar::StatementKind::param) out.insert(st.name);
+  }
+  return out;
+}
+
+// The index in `files` of the rule file `name` designates.
+std::size_t file_named(const std::string& name, const std::vector<std::string>& files,
+                       const std::string& set) {
+  std::vector<std::size_t> hits;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const std::filesystem::path p(files[i]);
+    if (files[i] == name || p.filename() == name || p.stem() == name) hits.push_back(i);
+  }
+  if (hits.size() == 1) return hits.front();
+  Diagnostic d;
+  d.code = "bad-set";
+  d.message = hits.empty() ? fmt::format("--set '{}': '{}' is none of the rule files", set, name)
+                           : fmt::format("--set '{}': '{}' names {} rule files", set, name, hits.size());
+  d.hint = fmt::format("name the file as given: {}", fmt::join(files, ", "));
+  throw InputError(d);
+}
+
+}  // namespace
+
+std::vector<std::map<std::string, double>> parse_sets(const std::vector<std::string>& sets,
+                                                      const std::vector<std::string>& files) {
+  std::vector<std::map<std::string, double>> plain(files.size()), qualified(files.size());
+  std::vector<std::set<std::string>> declared;
+  for (const auto& f : files) declared.push_back(declared_params(f));
   for (const auto& s : sets) {
     const auto eq = s.find('=');
     Diagnostic d;
     d.code = "bad-set";
-    d.message = fmt::format("--set '{}' is not NAME=VALUE", s);
-    d.hint = "e.g. --set q=67.3";
+    d.message = fmt::format("--set '{}' is not NAME=VALUE or FILE:NAME=VALUE", s);
+    d.hint = "e.g. --set q=67.3, or --set new.req:q=67.3 for one rule file";
     if (eq == std::string::npos || eq == 0) throw InputError(d);
+    double v = 0.0;
     try {
       std::size_t used = 0;
-      const double v = std::stod(s.substr(eq + 1), &used);
+      v = std::stod(s.substr(eq + 1), &used);
       if (used != s.size() - eq - 1) throw std::invalid_argument("trailing");
-      out[s.substr(0, eq)] = v;
     } catch (const std::exception&) {
       d.message = fmt::format("--set '{}': '{}' is not a number", s, s.substr(eq + 1));
       throw InputError(d);
     }
+    const std::string lhs = s.substr(0, eq);
+    if (const auto colon = lhs.rfind(':'); colon != std::string::npos) {
+      if (colon == 0 || colon + 1 == lhs.size()) throw InputError(d);
+      qualified[file_named(lhs.substr(0, colon), files, s)][lhs.substr(colon + 1)] = v;
+      continue;
+    }
+    bool any = false;
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      if (declared[i].count(lhs)) {
+        plain[i][lhs] = v;
+        any = true;
+      }
+    }
+    if (!any) {
+      for (auto& p : plain) p[lhs] = v;
+    }
   }
-  return out;
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    for (const auto& [k, v] : qualified[i]) plain[i][k] = v;
+  }
+  return plain;
 }
 
 void add_limit_options(CLI::App* sub, LimitOptions& o) {
@@ -65,16 +124,40 @@ struct ScreenCliOptions {
   std::size_t report_max_points = 20000;
 };
 
+// `screen RULES SETUP.toml`: the options that need a whole dataset have nothing to act on.
+int run_one_setup(const ScreenCliOptions& opt) {
+  std::vector<std::string> unusable;
+  if (opt.limit.limit) unusable.emplace_back("--limit");
+  if (!opt.limit.limit_from.empty()) unusable.emplace_back("--limit-from");
+  if (!opt.explain.empty()) unusable.emplace_back("--explain");
+  if (!opt.report.empty()) unusable.emplace_back("--report");
+  if (!opt.scatter.empty()) unusable.emplace_back("--scatter");
+  if (!unusable.empty()) {
+    Diagnostic d;
+    d.code = "needs-dataset";
+    d.message = fmt::format("{} needs a dataset, and {} is one setup", fmt::join(unusable, ", "), opt.data);
+    d.hint = fmt::format("generate one first: screen generate {} -o DATA.parquet", opt.data);
+    throw InputError(d);
+  }
+  return screen_one_setup(opt.rule_files.front(), opt.data,
+                          parse_sets(opt.sets, opt.rule_files).front(), opt.format == "json");
+}
+
 int run(const ScreenCliOptions& opt, bool compare) {
+  if (!compare && is_setup_file(opt.data)) return run_one_setup(opt);
+  if (!opt.explain.empty()) table_format(opt.explain, "--explain");  // before any work
   screen::start_workers();  // ready (scheduled, stacks touched) by the time the scan starts
   const screen::Dataset data = screen::Dataset::open(opt.data);
   report::ReportOptions ro;  // --scatter is checked against the columns before any screening work
   ro.scatter = report::resolve_scatter(opt.scatter, data);
   ro.max_points = opt.report_max_points;
-  expr::BindOptions bo;
-  bo.overrides = parse_sets(opt.sets);
+  const auto overrides = parse_sets(opt.sets, opt.rule_files);
   std::vector<expr::RuleSet> sets;
-  for (const auto& f : opt.rule_files) sets.push_back(screen::load_rules(f, data, bo));
+  for (std::size_t i = 0; i < opt.rule_files.size(); ++i) {
+    expr::BindOptions bo;
+    bo.overrides = overrides[i];
+    sets.push_back(screen::load_rules(opt.rule_files[i], data, bo));
+  }
   std::optional<expr::RuleSet> ref;
   if (!opt.limit.limit_from.empty()) ref = screen::load_rules(opt.limit.limit_from, data);
   for (const auto& s : sets) {
@@ -99,7 +182,7 @@ int run(const ScreenCliOptions& opt, bool compare) {
   so.keep_rows = !opt.explain.empty() || !opt.report.empty();  // both read every row
   const screen::ScreenRun run = screen::run_screen(ptrs, data, ls, so);
   if (!opt.explain.empty())
-    screen::write_explain(opt.explain, sets.front(), run.rows.front(), data);
+    screen::write_explain(opt.explain, ptrs, run, data);
   if (!opt.report.empty()) {
     ro.program_version = MOUNTSCREEN_VERSION;
     io::write_file_atomically(opt.report, report::render_html(run, ptrs, data, ro));
@@ -115,7 +198,13 @@ int run(const ScreenCliOptions& opt, bool compare) {
 
 void add_common(CLI::App* sub, ScreenCliOptions& o) {
   add_limit_options(sub, o.limit);
-  sub->add_option("--set", o.sets, "Override a param: NAME=VALUE (repeatable)");
+  sub->add_option("--explain", o.explain,
+                  "Write one row per setup (id, metric, acceptable at the limit and switch-over, "
+                  "included, first failing requirement, margins; compare: one column group per "
+                  "rule set) to OUT.parquet or OUT.csv");
+  sub->add_option("--set", o.sets,
+                  "Override a param: NAME=VALUE (every rule file that declares it) or "
+                  "FILE:NAME=VALUE (one rule file); repeatable");
   sub->add_option("--format", o.format, "text (default) or json")
       ->check(CLI::IsMember({"text", "json"}));
   sub->add_option("--report", o.report,
@@ -140,12 +229,10 @@ void add_screen_command(CLI::App& app, Dispatch& dispatch) {
                                      "RULES DATA` = `screen run RULES DATA`)");
   sub->add_option("rules", opt->rule_files[0], "Rule file (.req, see docs/rule-language.md)")
       ->required();
-  sub->add_option("data", opt->data, "Dataset: Parquet file, directory of parts, or CSV")
+  sub->add_option("data", opt->data,
+                  "Dataset (Parquet file, directory of parts, or CSV), or one setup file (.toml)")
       ->required();
   add_common(sub, *opt);
-  sub->add_option("--explain", opt->explain,
-                  "Write one row per setup (id, included, first failing requirement, margins) to "
-                  "OUT.parquet or OUT.csv");
   sub->callback([opt, &dispatch] { dispatch.run = [opt] { return run(*opt, false); }; });
 }
 

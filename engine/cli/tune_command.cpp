@@ -61,7 +61,7 @@ int run(const TuneCliOptions& opt) {
   const screen::Dataset data = screen::Dataset::open(opt.data);
   screen::TuneSpec spec;
   spec.rules_path = opt.rules;
-  spec.overrides = parse_sets(opt.sets);
+  spec.overrides = parse_sets(opt.sets, {opt.rules}).front();
   for (const auto& p : opt.params) {
     const auto eq = p.find('=');
     if (eq == std::string::npos) {
@@ -93,12 +93,16 @@ int run(const TuneCliOptions& opt) {
     spec.goal.kind = screen::TuneGoal::Kind::min_rpi;
   } else if (opt.included) {
     spec.goal.included = *opt.included;
+    spec.goal.asked = fmt::format("--included {}", *opt.included);
   } else {
     // Two rule sets share a switch-over threshold exactly when they include the
     // same number of setups, so both goals match the reference's included count.
     ref = screen::load_rules(opt.match_included.empty() ? opt.match_switchover : opt.match_included, data);
     const auto rows = screen::evaluate({&*ref}, data);
     spec.goal.included = screen::count(rows[0]).included;
+    spec.goal.asked = fmt::format("{} {} (which includes {})",
+                                  opt.match_included.empty() ? "--match-switchover" : "--match-included",
+                                  ref->path, spec.goal.included);
   }
   spec.limit.value = opt.limit.limit;
   spec.limit.percentile = opt.limit.percentile;

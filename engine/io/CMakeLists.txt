@@ -19,7 +19,8 @@ add_library(mountscreen_io
   parquet/encoding.cpp
   parquet/reader.cpp
   parquet/writer.cpp
-  csv/csv_reader.cpp)
+  csv/csv_reader.cpp
+  csv/csv_writer.cpp)
 target_include_directories(mountscreen_io PUBLIC ${PROJECT_SOURCE_DIR})
 if(MOUNTSCREEN_STATIC_PROGRAM)
   # The static archives of the same Debian packages (libzstd-dev, libsnappy-dev,

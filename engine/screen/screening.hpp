@@ -82,10 +82,15 @@ std::string render_json(const ScreenReport& r);
 // The paper's Table 2: one column per rule set.
 std::string render_compare_text(const ScreenReport& r);
 
-// Writes one row per setup: id, valid, included, first failing requirement, and the
-// margin (how far from flipping) of every requirement. Parquet, or CSV when the
-// path ends in .csv.
-void write_explain(const std::string& path, const expr::RuleSet& rules, const RuleSetRows& rows,
-                   const Dataset& data);
+// Writes one row per setup of `run` (evaluated with ScreenOptions::per_row_detail):
+// `id`, the metric's value (a column named like the metric; NULL when NaN or NULL),
+// `acceptable_at_limit` (metric <= the limit; NULL when either is undefined), then
+// per rule set: `valid`, `included`, `acceptable_at_switch_over` (metric <= its
+// switch-over threshold; NULL when undefined), `first_failing` (NULL if none) and
+// `margin_<label>` per requirement (NULL when it cannot be judged). With several rule
+// sets (compare) each group's names start with the rule file's name without .req and
+// a dot (`new.included`). CSV when the path ends in .csv, else Parquet.
+void write_explain(const std::string& path, const std::vector<const expr::RuleSet*>& sets,
+                   const ScreenRun& run, const Dataset& data);
 
 }  // namespace mountscreen::screen

@@ -31,6 +31,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
   throw InputError(std::move(d));
 }
 
+[[noreturn]] void impossible(const TuneGoal& goal, const std::string& why) {
+  fail("tune-impossible-goal",
+       fmt::format("{}: no value of the param includes {} setups", goal.asked.empty() ? "the goal" : goal.asked,
+                   goal.included),
+       why);
+}
+
 expr::RuleSet bind_at(const grammar::RuleFile& file, const Dataset& data, const std::map<std::string, double>& ov) {
   expr::BindOptions bo;
   bo.overrides = ov;
@@ -212,10 +219,16 @@ Solved solve_exact(const TuneSpec& spec, const grammar::RuleFile& f, const Datas
   };
 
   Solved out;
-  out.method = fmt::format("exact sweep over {} breakpoints", E);
+  out.method = fmt::format("exact sweep over {} breakpoint{}", E, E == 1 ? "" : "s");
   std::size_t best_k = 0;
   if (spec.goal.kind == TuneGoal::Kind::included) {
     const auto want = static_cast<std::size_t>(std::max<std::int64_t>(0, spec.goal.included));
+    if (want > E) {
+      // Only the rows every other requirement passes can be included, whatever the param.
+      impossible(spec.goal, fmt::format("{} of the valid setups pass the other requirements, "
+                                        "so {} can include 0 to {} of them",
+                                        E, spec.param, E));
+    }
     best_k = std::min(want, E);
     out.achieved = want <= E && usable(best_k);
     if (!usable(best_k)) {
@@ -368,10 +381,20 @@ TuneResult tune(const TuneSpec& spec, const Dataset& data) {
     if (spec.limit.reference) sets.push_back(spec.limit.reference);
     const auto rows = evaluate(sets, data);
     limit = limit_threshold(spec.limit, spec.limit.reference ? &rows[1] : nullptr, rows[0], &source);
+    if (spec.goal.kind == TuneGoal::Kind::included) {
+      // Nothing included leaves the switch-over undefined, and no count above the valid
+      // rows exists: say so rather than search.
+      const std::int64_t valid = count(rows[0]).valid;
+      if (spec.goal.included < 1 || spec.goal.included > valid) {
+        impossible(spec.goal, fmt::format("a count from 1 to {} (the valid setups of {}) can be asked for",
+                                          valid, data.path()));
+      }
+    }
   }
 
   TuneResult result;
   result.param = spec.param;
+  result.limit_source = source;
   const int req = additive_requirement(f, spec.param);
   auto solve_one = [&](std::map<std::string, double> ov) {
     const Solved s = req >= 0 ? solve_exact(spec, f, data, ov, req, limit) : solve_search(spec, f, data, ov, q0, limit);
@@ -425,6 +448,23 @@ void write_params(const std::string& rules_path, const std::map<std::string, dou
   io::write_file_atomically(rules_path, text);
 }
 
+namespace {
+
+// The interval of equally good values, its ends with as many digits as it takes to
+// tell them apart (10 at least), so that a narrow interval never reads as [a, a).
+// A search that ends on one value (lo == hi) says so instead.
+std::string interval_text(const std::string& param, double lo, double hi) {
+  if (lo == hi) return fmt::format("{} = {:.10g} (a search result, not an interval)", param, lo);
+  auto end = [](double v, int digits) {
+    return std::isinf(v) ? std::string(v > 0 ? "inf" : "-inf") : fmt::format("{:.{}g}", v, digits);
+  };
+  int digits = 10;
+  while (digits < 17 && end(lo, digits) == end(hi, digits)) ++digits;
+  return fmt::format("{} in [{}, {}) gives the same result", param, end(lo, digits), end(hi, digits));
+}
+
+}  // namespace
+
 std::string render_text(const TuneResult& r) {
   std::string out;
   auto params = [](const TunePoint& p) {
@@ -440,21 +480,27 @@ std::string render_text(const TuneResult& r) {
     out += "\n";
   }
   out += fmt::format("best: {}\n", params(r.best));
-  out += fmt::format("  {} in [{:.10g}, {:.10g}) gives the same result ({})\n", r.param, r.best.lo, r.best.hi, r.method);
+  out += "  " + interval_text(r.param, r.best.lo, r.best.hi) + fmt::format(" ({})\n", r.method);
   out += fmt::format("  included {}   RPI at limit {:.6g} = {:.6g}{}\n", r.best.included, r.best.limit, r.best.rpi,
-                     r.best.achieved ? "" : "   (the goal cannot be met exactly: ties in the data)");
+                     r.best.achieved ? ""
+                                     : "   (the goal cannot be met exactly: setups tied on the "
+                                       "requirement flip together; this is the nearest count)");
   return out;
 }
 
 std::string render_json(const TuneResult& r) {
-  auto point = [](const TunePoint& p) {
+  auto point = [&r](const TunePoint& p) {
     nlohmann::ordered_json j;
     j["params"] = p.params;
     j["interval"] = {std::isfinite(p.lo) ? nlohmann::ordered_json(p.lo) : nlohmann::ordered_json(nullptr),
                      std::isfinite(p.hi) ? nlohmann::ordered_json(p.hi) : nlohmann::ordered_json(nullptr)};
     j["included"] = p.included;
-    j["limit"] = p.limit;
-    j["RPI"] = std::isfinite(p.rpi) ? nlohmann::ordered_json(p.rpi) : nlohmann::ordered_json(nullptr);
+    const auto rpi = std::isfinite(p.rpi) ? nlohmann::ordered_json(p.rpi) : nlohmann::ordered_json(nullptr);
+    // As `screen --format json` gives it: {value, RPI, source}.
+    j["limit"] = {{"value", std::isfinite(p.limit) ? nlohmann::ordered_json(p.limit) : nlohmann::ordered_json(nullptr)},
+                  {"RPI", rpi},
+                  {"source", r.limit_source}};
+    j["RPI"] = rpi;
     j["achieved"] = p.achieved;
     return j;
   };

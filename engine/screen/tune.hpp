@@ -22,6 +22,9 @@ namespace mountscreen::screen {
 struct TuneGoal {
   enum class Kind { included, min_rpi } kind = Kind::included;
   std::int64_t included = 0;  // for Kind::included
+  // How the goal was asked for (e.g. "--included 5000"), for the message when no
+  // value of the param can meet it.
+  std::string asked;
 };
 
 struct TuneSpec {
@@ -49,10 +52,13 @@ struct TunePoint {
 struct TuneResult {
   std::string param;
   std::string method;  // "exact sweep over N breakpoints" or "bisection" / "grid scan"
+  std::string limit_source;  // how the limit threshold was chosen, in words
   TunePoint best;
   std::vector<TunePoint> scan;  // one per grid point when a second param is scanned
 };
 
+// Throws InputError `tune-impossible-goal` for an included count no value can give
+// (below 1, above the valid rows, or above the rows the other requirements pass).
 TuneResult tune(const TuneSpec& spec, const Dataset& data);
 
 // Rewrites the values of the named `param` statements of a rule file in place,

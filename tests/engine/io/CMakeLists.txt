@@ -13,5 +13,6 @@ mountscreen_add_test(reader_bad_input_test SOURCES parquet/reader_bad_input_test
   LIBS ${IO_TEST_LIBS} mountscreen_test_support RUNS_SCREEN)
 mountscreen_add_test(writer_test SOURCES parquet/writer_test.cpp LIBS ${IO_TEST_LIBS})
 mountscreen_add_test(csv_reader_test SOURCES csv/csv_reader_test.cpp LIBS ${IO_TEST_LIBS})
+mountscreen_add_test(csv_writer_test SOURCES csv/csv_writer_test.cpp LIBS ${IO_TEST_LIBS})
 # (The bad-input cases also run `screen inspect` on each file: exit code 2, error text.)
 mountscreen_add_test(column_statistics_test SOURCES parquet/column_statistics_test.cpp LIBS ${IO_TEST_LIBS})
