@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "engine/analysis/analysis.hpp"
@@ -111,6 +112,34 @@ TEST(AnalyzeCommand, InvalidSetupPrintsNullsAndItsStatus) {
   EXPECT_EQ(j["status"], "K_not_pd");
   EXPECT_TRUE(j["VDV"].is_null());
   EXPECT_TRUE(j["Gamma_RY_TX_RY"].is_null());
+  std::filesystem::remove_all(dir);
+}
+
+TEST(AnalyzeCommand, AValueThatRoundsToZeroHasNoSign) {
+  // Left-right symmetric mounts with the rear one 0.02 mm to the right: the elastic
+  // axis passes a fraction of a micrometre to the right of the CG (EA_CG_y < 0 but
+  // rounding to 0.00 mm), and the lateral couplings are rounding residues.
+  std::string toml = fixtures::read_file(kNominal);
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const auto at = toml.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    toml.replace(at, from.size(), to);
+  };
+  replace("[-80.0, -470.0, 130.0]", "[-80.0, -450.0, 130.0]");
+  replace("[-25.0, 435.0, 125.0]", "[-80.0, 450.0, 130.0]");
+  replace("[255.0, 400.0, 450.0]", "[400.0, 275.0, 450.0]");
+  replace("[1.02, 1.60, 1.80]", "[1.60, 1.10, 1.80]");
+  replace("[-150.0, -100.0, -70.0]", "[-150.0, -0.02, -70.0]");
+  const auto dir = fixtures::temp_dir("analyze-zero");
+  const std::string setup = fixtures::write_text(dir.string(), "sym.toml", toml);
+  const Analysis a = analyze(Model(load_setup_file(setup)));
+  ASSERT_LT(a.values[quantity::kEaCgY], 0.0);
+  ASSERT_GT(a.values[quantity::kEaCgY], -0.005);
+  const auto r = run_screen("analyze '" + setup + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.find("-0.00"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("y 0.00 mm"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(3 mounts, mass 275 kg)"), std::string::npos) << r.out;
   std::filesystem::remove_all(dir);
 }
 

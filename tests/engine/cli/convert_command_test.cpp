@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
@@ -85,6 +86,60 @@ TEST(Convert, BadInputWritesNothing) {
   std::size_t files = 0;
   for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir.path())) ++files;
   EXPECT_EQ(files, 2u);  // the two inputs, no temporary left over
+}
+
+TEST(Convert, CsvOutFollowsTheExtension) {
+  // Parquet in, CSV out, some columns in the order asked; read back with the CSV reader
+  // (DuckDB reads the same files in tests/interop) and compared with the Parquet reader.
+  io::test::TempDir dir;
+  const std::string in = fixture("nulls.parquet"), out = dir.file("out.CSV");
+  const auto reader = io::parquet::ParquetReader::open(in);
+  ASSERT_GE(reader.schema().size(), 2u);
+  const std::string a = reader.schema()[1].name, b = reader.schema()[0].name;
+  const auto r = fixtures::run_screen({"convert", in, out, "--columns", a + "," + b});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("wrote " + std::to_string(reader.num_rows()) + " rows × 2 columns"), std::string::npos) << r.err;
+  const std::string text = io::test::read_file(out);
+  EXPECT_EQ(text.substr(0, text.find("\r\n")), a + "," + b);
+  EXPECT_NE(text.substr(0, 4), "PAR1");
+  std::size_t nulls = 0, rows = 0;
+  for (std::size_t g = 0; g < reader.num_row_groups(); ++g) {
+    const io::Table t = reader.read_row_group(g);
+    rows += t.num_rows;
+    nulls += t.find(a)->null_count();
+  }
+  // One line per row plus the header; each NULL of column a is an empty first field.
+  EXPECT_EQ(static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')), rows + 1);
+  std::size_t empty_first = 0;
+  for (std::size_t at = text.find("\r\n"); at != std::string::npos; at = text.find("\r\n", at + 2)) {
+    empty_first += at + 2 < text.size() && text[at + 2] == ',';
+  }
+  EXPECT_EQ(empty_first, nulls);
+  EXPECT_GT(nulls, 0u);
+}
+
+TEST(Convert, CsvRoundTripKeepsEveryDouble) {
+  // CSV -> CSV: every number written back in the shortest form that reads back the same.
+  io::test::TempDir dir;
+  io::test::write_file(dir.file("in.csv"), "x,name\n0.1,a\n1e-300,\"b, c\"\n-0.30000000000000004,\n");
+  const auto r = fixtures::run_screen({"convert", dir.file("in.csv"), dir.file("out.csv")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(io::test::read_file(dir.file("out.csv")),
+            "x,name\r\n0.1,a\r\n1e-300,\"b, c\"\r\n-0.30000000000000004,\r\n");
+}
+
+TEST(Convert, UnknownExtensionsAndColumnsAreBadInput) {
+  io::test::TempDir dir;
+  for (const char* name : {"out.txt", "out", "out.parquet.bak"}) {
+    const auto r = fixtures::run_screen({"convert", fixture("nulls.parquet"), dir.file(name)});
+    EXPECT_EQ(r.exit_code, 2) << name;
+    EXPECT_NE(r.err.find("error[unknown-output-format]"), std::string::npos) << r.err;
+  }
+  const auto r = fixtures::run_screen(
+      {"convert", fixture("flat_rowgroups.parquet"), dir.file("o.csv"), "--columns", "nope"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("error[convert-unknown-column]: --columns: no column 'nope'"), std::string::npos) << r.err;
+  EXPECT_TRUE(std::filesystem::is_empty(dir.path()));
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -73,6 +74,31 @@ TEST(GenerateCommand, CtrlCLeavesNoPartialFile) {
     if (name != "rc" && name != "interrupt.sh") left.push_back(name);
   }
   EXPECT_TRUE(left.empty()) << "left behind: " << (left.empty() ? "" : left.front());
+  fs::remove_all(dir);
+}
+
+TEST(GenerateCommand, TheOutputFormatFollowsTheExtension) {
+  const auto dir = fixtures::temp_dir("gen-csv");
+  const std::string pq = (dir / "d.parquet").string(), csv = (dir / "d.csv").string();
+  ASSERT_EQ(fixtures::run_screen("generate '" + kNominal + "' -n 40 -q -o '" + pq + "'").exit_code, 0);
+  const auto r = fixtures::run_screen("generate '" + kNominal + "' -n 40 --threads 1 -o '" + csv + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("; 1 thread)"), std::string::npos) << r.out;
+  // The CSV holds what the Parquet file holds: `screen convert` of the Parquet file to
+  // CSV (a path checked against DuckDB in tests/interop) gives the same bytes.
+  const std::string converted = (dir / "c.csv").string();
+  ASSERT_EQ(fixtures::run_screen("convert '" + pq + "' '" + converted + "'").exit_code, 0);
+  const std::string text = fixtures::read_file(csv);
+  EXPECT_EQ(text, fixtures::read_file(converted));
+  EXPECT_EQ(text.rfind("id,engine_kx,", 0), 0u) << text.substr(0, 40);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 41);
+  // Neither .parquet nor .csv: exit 2 before any work, nothing written.
+  const auto bad = fixtures::run_screen("generate '" + kNominal + "' -n 40 -q -o '" + (dir / "d.txt").string() + "'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("error[unknown-output-format]"), std::string::npos) << bad.err;
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
+  EXPECT_EQ(files, 3u);  // d.parquet, d.csv, c.csv: no temporary left over
   fs::remove_all(dir);
 }
 

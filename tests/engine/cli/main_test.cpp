@@ -3,6 +3,9 @@
 // short form `screen RULES DATA` must still mean `screen run RULES DATA`.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <utility>
+
 #include "tests/support/run.hpp"
 
 namespace mountscreen::fixtures {
@@ -36,6 +39,51 @@ TEST(Main, AnythingElseFirstIsTheRunSubcommand) {
   const RunResult none = run_screen("");
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_NE(none.err.find("A subcommand is required"), std::string::npos) << none.err;
+}
+
+TEST(Main, MisspeltCommandsAreNamedWithTheClosestOne) {
+  for (const auto& [typed, meant] : {std::pair{"analyse x.toml", "analyze"},
+                                     std::pair{"generat datasets/nominal.toml", "generate"},
+                                     std::pair{"comapre a.req b.req d.parquet", "compare"},
+                                     std::pair{"inspcet", "inspect"}}) {
+    const RunResult r = run_screen(typed);
+    EXPECT_EQ(r.exit_code, 2) << typed;
+    const std::string word = std::string(typed).substr(0, std::string(typed).find(' '));
+    EXPECT_NE(r.err.find("error[unknown-command]: unknown command '" + word + "'; did you mean '" +
+                         meant + "'?"),
+              std::string::npos)
+        << r.err;
+    EXPECT_EQ(r.err.find("parquet"), std::string::npos) << r.err;
+  }
+  // Nothing close: no suggestion, the list of commands.
+  const RunResult far = run_screen("frobnicate");
+  EXPECT_EQ(far.exit_code, 2);
+  EXPECT_NE(far.err.find("unknown command 'frobnicate'\n"), std::string::npos) << far.err;
+  EXPECT_NE(far.err.find("analyze, run, compare"), std::string::npos) << far.err;
+  // A bare word that is an existing file is a rule file, as before.
+  const auto dir = temp_dir("main-rules");
+  const std::string cwd = std::filesystem::current_path().string();
+  std::filesystem::current_path(dir);
+  write_text(dir.string(), "myrules", "require a: VDV < 1\n");
+  const RunResult file = run_screen("myrules");
+  std::filesystem::current_path(cwd);
+  EXPECT_EQ(file.exit_code, 2);
+  EXPECT_NE(file.err.find("data is required"), std::string::npos) << file.err;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Main, HelpPrintsTheHelp) {
+  const RunResult all = run_screen("help");
+  EXPECT_EQ(all.exit_code, 0) << all.err;
+  for (const char* name : kSubcommands) {
+    EXPECT_NE(all.out.find(std::string("\n  ") + name + " "), std::string::npos) << name;
+  }
+  const RunResult one = run_screen("help analyze");
+  EXPECT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_NE(one.out.find("Usage: analyze "), std::string::npos) << one.out;
+  const RunResult typo = run_screen("help analyse");
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_NE(typo.err.find("did you mean 'analyze'?"), std::string::npos) << typo.err;
 }
 
 }  // namespace

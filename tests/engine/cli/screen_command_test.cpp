@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "engine/io/csv/csv_reader.hpp"
 #include "engine/io/parquet/reader.hpp"
 #include "tests/support/run.hpp"
 
@@ -145,6 +146,111 @@ TEST(ScreenCommand, ExplainWritesOneRowPerSetup) {
   }
   EXPECT_EQ(included, j["n_included"].get<std::int64_t>());
   EXPECT_EQ(first_ea, j["requirements"][0]["n_fails"].get<std::int64_t>());
+}
+
+TEST(ScreenCommand, ExplainSaysWhyWithTheMetricAndBothThresholds) {
+  Dir d;
+  const auto rules = d.file("line.req", "require line: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\n");
+  const std::string out = (d.path / "why.csv").string();
+  const auto r = run_screen("'" + rules + "' '" + kData + "' --limit 4.5 --explain '" + out + "' --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const double t_star = j["switch_over"]["value"].get<double>();
+  const io::Table t = io::csv::read_csv(out);
+  ASSERT_EQ(t.num_rows, 3000u);
+  // The metric as the dataset holds it (read here with the Parquet reader).
+  const auto reader = io::parquet::ParquetReader::open(kData);
+  std::vector<double> vdv;
+  for (std::size_t g = 0; g < reader.num_row_groups(); ++g) {
+    const io::Table group = reader.read_row_group(g);
+    const auto& v = group.find("VDV")->as<double>();
+    vdv.insert(vdv.end(), v.begin(), v.end());
+  }
+  const auto& metric = t.find("VDV")->as<double>();
+  const auto& at_limit = t.find("acceptable_at_limit")->as<std::uint8_t>();
+  const auto& at_switch = t.find("acceptable_at_switch_over")->as<std::uint8_t>();
+  const auto& inc = t.find("included")->as<std::uint8_t>();
+  std::int64_t bt = 0, at_i = 0, bt_e = 0, bt_star = 0;
+  for (std::size_t i = 0; i < t.num_rows; ++i) {
+    EXPECT_EQ(metric[i], vdv[i]) << i;
+    EXPECT_EQ(at_limit[i] != 0, vdv[i] <= 4.5) << i;
+    EXPECT_EQ(at_switch[i] != 0, vdv[i] <= t_star) << i;
+    bt += at_limit[i];
+    at_i += inc[i] && !at_limit[i];
+    bt_e += !inc[i] && at_limit[i];
+    bt_star += at_switch[i];
+  }
+  // The report's figures, counted again from the rows (every row is valid here).
+  EXPECT_EQ(bt, j["limit"]["BT"].get<std::int64_t>());
+  EXPECT_EQ(at_i, j["limit"]["AT_I"].get<std::int64_t>());
+  EXPECT_EQ(bt_e, j["limit"]["BT_E"].get<std::int64_t>());
+  EXPECT_EQ(bt_star, j["switch_over"]["BT"].get<std::int64_t>());
+}
+
+TEST(CompareCommand, ExplainWritesOneColumnGroupPerRuleSet) {
+  Dir d;
+  const auto a = d.file("a.req", "require ea: EA_CG_z <= 400\n");
+  const auto b = d.file("b.req", "require line: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\nrequire g: Gamma[1][1][1] < 0.3\n");
+  const std::string out = (d.path / "why.parquet").string();
+  const auto r = run_screen("compare '" + a + "' '" + b + "' '" + kData + "' --explain '" + out + "' --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto reader = io::parquet::ParquetReader::open(out);
+  std::vector<std::string> names;
+  for (const auto& c : reader.schema()) names.push_back(c.name);
+  EXPECT_EQ(names, (std::vector<std::string>{"id", "VDV", "acceptable_at_limit", "a.valid", "a.included",
+                                             "a.acceptable_at_switch_over", "a.first_failing", "a.margin_ea",
+                                             "b.valid", "b.included", "b.acceptable_at_switch_over",
+                                             "b.first_failing", "b.margin_line", "b.margin_g"}));
+  std::int64_t inc_a = 0, inc_b = 0;
+  for (std::size_t g = 0; g < reader.num_row_groups(); ++g) {
+    const io::Table t = reader.read_row_group(g);
+    for (const auto v : t.find("a.included")->as<std::uint8_t>()) inc_a += v;
+    for (const auto v : t.find("b.included")->as<std::uint8_t>()) inc_b += v;
+  }
+  EXPECT_EQ(inc_a, j["rule_sets"][0]["n_included"].get<std::int64_t>());
+  EXPECT_EQ(inc_b, j["rule_sets"][1]["n_included"].get<std::int64_t>());
+  EXPECT_NE(inc_a, inc_b);
+}
+
+TEST(CompareCommand, SetOneRuleFilesParamOrEveryFileThatDeclaresIt) {
+  Dir d;
+  const auto a = d.file("a.req", "param q = 0\nrequire line: EA_CG_z <= 1250 * Gamma[5][1][5] + q\n");
+  const auto b = d.file("b.req", "param q = 0\nparam z = 400\nrequire ea: EA_CG_z <= z + q\n");
+  auto params = [&](const std::string& sets) {
+    const auto r = run_screen("compare '" + a + "' '" + b + "' '" + kData + "' --format json " + sets);
+    EXPECT_EQ(r.exit_code, 0) << sets << ": " << r.err;
+    const auto j = nlohmann::json::parse(r.out.empty() ? "{}" : r.out);
+    return std::pair{j["rule_sets"][0]["params"], j["rule_sets"][1]["params"]};
+  };
+  // FILE as given, by file name, or by file name without .req.
+  for (const std::string& file : {a, std::string("a.req"), std::string("a")}) {
+    const auto [pa, pb] = params("--set '" + file + ":q=95.7'");
+    EXPECT_EQ(pa["q"], 95.7) << file;
+    EXPECT_EQ(pb["q"], 0.0) << file;
+  }
+  // Plain: every file that declares it; the qualified value wins for its file.
+  const auto [pa, pb] = params("--set q=1 --set b:q=2");
+  EXPECT_EQ(pa["q"], 1.0);
+  EXPECT_EQ(pb["q"], 2.0);
+  // Declared by one file only: set there, no error for the other.
+  const auto [za, zb] = params("--set z=300");
+  EXPECT_FALSE(za.contains("z"));
+  EXPECT_EQ(zb["z"], 300.0);
+  // a.req:q=95.7 includes what a single screen with --set q=95.7 includes (1525, DuckDB).
+  const auto r = run_screen("compare '" + a + "' '" + b + "' '" + kData + "' --format json --set a:q=95.7");
+  EXPECT_EQ(nlohmann::json::parse(r.out)["rule_sets"][0]["n_included"], 1525);
+  // Errors: declared by none; a FILE that is none of the rule files; a param FILE lacks.
+  const auto none = run_screen("compare '" + a + "' '" + b + "' '" + kData + "' --set zz=1");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("error[unknown-param]"), std::string::npos) << none.err;
+  const auto nofile = run_screen("compare '" + a + "' '" + b + "' '" + kData + "' --set c.req:q=1");
+  EXPECT_EQ(nofile.exit_code, 2);
+  EXPECT_NE(nofile.err.find("error[bad-set]: --set 'c.req:q=1': 'c.req' is none of the rule files"), std::string::npos)
+      << nofile.err;
+  const auto lacks = run_screen("compare '" + a + "' '" + b + "' '" + kData + "' --set a:z=1");
+  EXPECT_EQ(lacks.exit_code, 2);
+  EXPECT_NE(lacks.err.find("a.req: error[unknown-param]"), std::string::npos) << lacks.err;
 }
 
 TEST(CompareCommand, SharesOneLimitAcrossRuleSets) {
