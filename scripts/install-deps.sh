@@ -11,7 +11,7 @@ packages=(
   libboost-dev libeigen3-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev tao-pegtl-dev
   libzstd-dev libsnappy-dev liblz4-dev libbrotli-dev zlib1g-dev
-  python3 python3-numpy python3-scipy
+  python3 python3-numpy python3-scipy python3-pandas
   chromium
 )
 # Node.js (with npm) runs the DuckDB/hyparquet interop peers. Some images ship a
@@ -28,7 +28,7 @@ for p in "${packages[@]}"; do
 done
 
 if ((${#missing[@]})); then
-  echo "install-deps: installing ${missing[*]}" >&2
+  echo "install-deps: installing ${missing[*]} with apt-get (several minutes on a fresh system)" >&2
   SUDO=""
   if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
   export DEBIAN_FRONTEND=noninteractive

@@ -1,10 +1,35 @@
 # Interop tests (label `interop`): files our writer produces must read back in
 # DuckDB and hyparquet (pinned npm packages, installed in tests/interop/node_modules
 # by scripts/install-npm.sh), and `screen convert` of every fixture must read in
-# DuckDB like the original, and screening counts and thresholds must equal DuckDB SQL
+# DuckDB like the original, `screen convert` to CSV must read in DuckDB's read_csv
+# with every value (check-csv.mjs), and screening counts and thresholds must equal DuckDB SQL
 # over the same files (check-screening.mjs). Skipped, with a message, only when node is absent.
 add_executable(interop_write interop_write.cpp)
 target_link_libraries(interop_write PRIVATE mountscreen_io mountscreen_options)
+
+# pandas.read_csv of what `screen convert` writes as CSV (check_csv_pandas.py). Debian's
+# python3-pandas (scripts/install-deps.sh) is importable from the system interpreter;
+# a python3 earlier on PATH (pyenv, a venv) may not see it, so /usr/bin's comes first.
+find_program(MOUNTSCREEN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(MOUNTSCREEN_PYTHON3 python3)
+set(MOUNTSCREEN_PANDAS 1)
+if(MOUNTSCREEN_PYTHON3)
+  execute_process(COMMAND ${MOUNTSCREEN_PYTHON3} -c "import pandas" RESULT_VARIABLE MOUNTSCREEN_PANDAS
+                  OUTPUT_QUIET ERROR_QUIET)
+endif()
+if(MOUNTSCREEN_PANDAS EQUAL 0)
+  foreach(f flat_rowgroups v2_encodings)
+    add_test(NAME interop.csv_written_reads_in_pandas.${f}
+      COMMAND ${MOUNTSCREEN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/check_csv_pandas.py $<TARGET_FILE:screen>
+        ${CMAKE_CURRENT_BINARY_DIR}/out/pandas ${PROJECT_SOURCE_DIR}/tests/data/parquet/${f}.parquet
+        ${PROJECT_SOURCE_DIR}/tests/data/parquet/base_10000.rows.jsonl)
+    set_tests_properties(interop.csv_written_reads_in_pandas.${f} PROPERTIES LABELS interop TIMEOUT 120)
+  endforeach()
+else()
+  add_test(NAME interop.pandas_missing
+    COMMAND ${CMAKE_COMMAND} -E echo "SKIP: python3 with pandas is not installed; the pandas.read_csv check needs it (scripts/install-deps.sh installs python3-pandas)")
+  set_tests_properties(interop.pandas_missing PROPERTIES LABELS interop SKIP_REGULAR_EXPRESSION "SKIP:")
+endif()
 
 find_program(MOUNTSCREEN_NODE node)
 set(INTEROP_DIR ${CMAKE_CURRENT_SOURCE_DIR})
@@ -26,6 +51,8 @@ add_test(NAME interop.written_files_read_in_duckdb_and_hyparquet
 file(GLOB INTEROP_FIXTURES ${PROJECT_SOURCE_DIR}/tests/data/parquet/*.parquet)
 add_test(NAME interop.converted_fixtures_read_like_the_originals
   COMMAND ${MOUNTSCREEN_NODE} ${INTEROP_DIR}/check-converted.mjs $<TARGET_FILE:screen> ${INTEROP_OUT}/converted ${INTEROP_FIXTURES})
+add_test(NAME interop.csv_written_reads_in_duckdb
+  COMMAND ${MOUNTSCREEN_NODE} ${INTEROP_DIR}/check-csv.mjs $<TARGET_FILE:screen> ${INTEROP_OUT}/csv ${INTEROP_FIXTURES})
 add_test(NAME interop.screening_matches_duckdb_sql
   COMMAND ${MOUNTSCREEN_NODE} ${INTEROP_DIR}/check-screening.mjs $<TARGET_FILE:screen> ${INTEROP_OUT}/screening
     ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests/data/parquet/mc_like_small.parquet)
@@ -37,6 +64,8 @@ set_tests_properties(interop.written_files_read_in_duckdb_and_hyparquet PROPERTI
   FIXTURES_REQUIRED "interop_npm;interop_written" TIMEOUT 300)
 set_tests_properties(interop.converted_fixtures_read_like_the_originals PROPERTIES LABELS interop
   FIXTURES_REQUIRED interop_npm TIMEOUT 600)
+set_tests_properties(interop.csv_written_reads_in_duckdb PROPERTIES LABELS interop
+  FIXTURES_REQUIRED interop_npm TIMEOUT 300)
 set_tests_properties(interop.generated_files_read_in_duckdb_and_hyparquet PROPERTIES LABELS interop
   FIXTURES_REQUIRED interop_npm TIMEOUT 300)
 set_tests_properties(interop.screening_matches_duckdb_sql PROPERTIES LABELS interop

@@ -22,7 +22,8 @@ constexpr const char* kRules =
     "require gt: f[RY] > 3\n"
     "require both: EA_CG_z >= 0 and Impurity[RY] < 30\n"
     "require either: EA_CG_z < 0 or EA_CG_z - EA_CG_z + 5 >= 3\n"
-    "require neg: not (VDV < 1000)\n";
+    "require neg: not (VDV < 1000)\n"
+    "require chain: 0 <= EA_CG_z <= z\n";
 
 struct OneSetup : ::testing::Test {
   std::filesystem::path dir = fixtures::temp_dir("one-setup");
@@ -51,6 +52,7 @@ TEST_F(OneSetup, EveryRequirementWithItsMargin) {
       {"both", ea >= 0 && imp < 30, std::min(ea - 0, 30 - imp)},          // and: the smaller
       {"either", true, std::max(0 - ea, 2.0)},                            // or: the larger
       {"neg", false, -(1000 - vdv)},                                      // not: negated
+      {"chain", 0 <= ea && ea <= 60, std::min(ea - 0, 60 - ea)},          // as `and`
   };
   ASSERT_EQ(j["requirements"].size(), std::size(want));
   bool all = true;
