@@ -124,9 +124,11 @@ struct ScreenCliOptions {
   std::size_t report_max_points = 20000;
 };
 
-// `screen RULES SETUP.toml`: the options that need a whole dataset have nothing to act on.
+// `screen RULES SETUP.toml`: the options that need a whole dataset (and compare, whose
+// figures are all over a dataset) have nothing to act on.
 int run_one_setup(const ScreenCliOptions& opt) {
   std::vector<std::string> unusable;
+  if (opt.rule_files.size() > 1) unusable.emplace_back("compare");
   if (opt.limit.limit) unusable.emplace_back("--limit");
   if (!opt.limit.limit_from.empty()) unusable.emplace_back("--limit-from");
   if (!opt.explain.empty()) unusable.emplace_back("--explain");
@@ -136,7 +138,8 @@ int run_one_setup(const ScreenCliOptions& opt) {
     Diagnostic d;
     d.code = "needs-dataset";
     d.message = fmt::format("{} needs a dataset, and {} is one setup", fmt::join(unusable, ", "), opt.data);
-    d.hint = fmt::format("generate one first: screen generate {} -o DATA.parquet", opt.data);
+    d.hint = fmt::format("generate one first: screen generate {} -o DATA.parquet{}", opt.data,
+                         opt.rule_files.size() > 1 ? "; or judge the setup by each rule file: screen RULES SETUP.toml" : "");
     throw InputError(d);
   }
   return screen_one_setup(opt.rule_files.front(), opt.data,
@@ -144,7 +147,7 @@ int run_one_setup(const ScreenCliOptions& opt) {
 }
 
 int run(const ScreenCliOptions& opt, bool compare) {
-  if (!compare && is_setup_file(opt.data)) return run_one_setup(opt);
+  if (is_setup_file(opt.data)) return run_one_setup(opt);
   if (!opt.explain.empty()) table_format(opt.explain, "--explain");  // before any work
   screen::start_workers();  // ready (scheduled, stacks touched) by the time the scan starts
   const screen::Dataset data = screen::Dataset::open(opt.data);

@@ -184,6 +184,11 @@ nlohmann::ordered_json threshold_json(const AtThreshold& a) {
 
 namespace {
 
+// "1 row", "2 rows": the count and the noun in the number it needs.
+std::string count_of(std::int64_t n, const std::string& singular, const std::string& plural = {}) {
+  return fmt::format("{} {}", n, n == 1 ? singular : plural.empty() ? singular + "s" : plural);
+}
+
 std::string scan_text(const ScanStats& s, int passes) {
   std::string out;
   if (passes > 1) {
@@ -194,10 +199,10 @@ std::string scan_text(const ScanStats& s, int passes) {
   }
   if (s.chunks_skipped == 0 && s.decided == 0) return out;
   return out + fmt::format(
-                   "Scan      {} batches; {} column chunks read, {} skipped; {} (batch, "
-                   "requirement) pairs "
-                   "decided by row-group statistics\n",
-                   s.batches, s.chunks_read, s.chunks_skipped, s.decided);
+                   "Scan      {}; {} read, {} skipped; {} decided by row-group statistics\n",
+                   count_of(s.batches, "batch", "batches"), count_of(s.chunks_read, "column chunk"),
+                   s.chunks_skipped,
+                   count_of(s.decided, "(batch, requirement) pair"));
 }
 
 nlohmann::ordered_json scan_json(const ScanStats& s, int passes) {
@@ -214,7 +219,7 @@ std::string render_text(const ScreenReport& r) {
   std::string out;
   for (const auto& s : r.rule_sets) {
     out += fmt::format("Rule set  {}   (metric {}, lower is better)\n", s.path, s.metric);
-    out += fmt::format("Dataset   {}   ({} rows)\n", r.dataset, r.rows);
+    out += fmt::format("Dataset   {}   ({})\n", r.dataset, count_of(r.rows, "row"));
     if (!s.params.empty()) {
       out += "Params   ";
       for (const auto& p : s.params)
@@ -293,7 +298,7 @@ std::string render_json(const ScreenReport& r) {
 
 std::string render_compare_text(const ScreenReport& r) {
   std::string out;
-  out += fmt::format("Dataset {} ({} rows); limit threshold {} ({})\n\n", r.dataset, r.rows,
+  out += fmt::format("Dataset {} ({}); limit threshold {} ({})\n\n", r.dataset, count_of(r.rows, "row"),
                      num(r.limit), r.limit_source);
   constexpr int kLabel = 28, kCol = 22;
   auto row = [&](const std::string& label, auto&& cell) {

@@ -100,6 +100,9 @@ TEST_F(OneSetup, MistakesAreDiagnosticsNotParquetErrors) {
   EXPECT_EQ(e.exit_code, 2);
   EXPECT_NE(e.err.find("error[needs-dataset]: --explain needs a dataset"), std::string::npos) << e.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "w.csv"));
+  const auto c = run_screen("compare '" + rules + "' '" + rules + "' '" + kNominal + "'");
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_NE(c.err.find("error[needs-dataset]: compare needs a dataset"), std::string::npos) << c.err;
   const auto missing = run_screen("'" + rules + "' '" + (dir / "none.toml").string() + "'");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("setup-unreadable"), std::string::npos) << missing.err;
