@@ -5,7 +5,9 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <functional>
+#include <string>
 
 namespace mountscreen::cli {
 
@@ -19,6 +21,12 @@ inline void add_threads_option(CLI::App* sub, int& threads) {
   sub->add_option("--threads", threads,
                   "Threads to compute on (default 0: the CPUs this process may use)")
       ->check(CLI::NonNegativeNumber);
+}
+
+// "1 thread", "2 threads": `n` and the noun in the number it needs.
+inline std::string count_of(std::uint64_t n, const std::string& singular,
+                            const std::string& plural = {}) {
+  return std::to_string(n) + " " + (n == 1 ? singular : plural.empty() ? singular + "s" : plural);
 }
 
 // Filled by the subcommand that was selected on the command line.
