@@ -150,7 +150,9 @@ int run(const ScreenCliOptions& opt, bool compare) {
   if (is_setup_file(opt.data)) return run_one_setup(opt);
   if (!opt.explain.empty()) table_format(opt.explain, "--explain");  // before any work
   exec::Executor executor(opt.threads);
-  const screen::Dataset data = screen::Dataset::open(opt.data, &executor);
+  Diagnostics warnings;
+  const screen::Dataset data = screen::Dataset::open(opt.data, &executor, &warnings);
+  std::fputs(render_text(warnings).c_str(), stderr);
   report::ReportOptions ro;  // --scatter is checked against the columns before any screening work
   ro.scatter = report::resolve_scatter(opt.scatter, data);
   ro.max_points = opt.report_max_points;

@@ -58,7 +58,9 @@ std::vector<double> numbers(const std::string& s, char sep, const std::string& w
 
 int run(const TuneCliOptions& opt) {
   exec::Executor executor(opt.threads);
-  const screen::Dataset data = screen::Dataset::open(opt.data, &executor);
+  Diagnostics warnings;
+  const screen::Dataset data = screen::Dataset::open(opt.data, &executor, &warnings);
+  std::fputs(render_text(warnings).c_str(), stderr);
   screen::TuneSpec spec;
   spec.executor = &executor;
   spec.rules_path = opt.rules;

@@ -42,11 +42,13 @@ Dataset::Dataset(Dataset&&) noexcept = default;
 Dataset& Dataset::operator=(Dataset&&) noexcept = default;
 Dataset::~Dataset() = default;
 
-Dataset Dataset::open(const std::string& path, exec::Executor* executor) {
+Dataset Dataset::open(const std::string& path, exec::Executor* executor, Diagnostics* warnings) {
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   if (io::csv::looks_like_csv(path)) {
-    impl->csv = io::csv::read_csv(path);
+    io::csv::CsvOptions csv_options;
+    csv_options.warnings = warnings;
+    impl->csv = io::csv::read_csv(path, csv_options);
   } else {
     // The projected columns of a row group are decoded side by side on the executor's
     // threads; the values do not depend on their count.

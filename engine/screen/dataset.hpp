@@ -42,8 +42,10 @@ class Dataset {
  public:
   // Throws InputError (parquet-*, csv-*) for unreadable input. `executor` (not owned,
   // null: the caller's thread only) decodes read()'s columns side by side; it must
-  // outlive the dataset.
-  static Dataset open(const std::string& path, exec::Executor* executor = nullptr);
+  // outlive the dataset. A CSV file's warnings (Excel error cells read as NULL) go to
+  // `warnings` (not owned; null: dropped).
+  static Dataset open(const std::string& path, exec::Executor* executor = nullptr,
+                      Diagnostics* warnings = nullptr);
   Dataset(Dataset&&) noexcept;
   Dataset& operator=(Dataset&&) noexcept;
   ~Dataset();

@@ -329,5 +329,17 @@ TEST(ShippedRules, RunOnAGeneratedDataset) {
   fs::remove_all(dir);
 }
 
+TEST(ScreenCommand, CsvDatasetWarningsAreShown) {
+  // An Excel error cell in a CSV dataset is NULL (the row is invalid) and says so.
+  const Dir d;
+  const std::string rules = d.file("r.req", "metric VDV\nrequire a: x <= 2\n");
+  const std::string data = d.file("d.csv", "id,x,VDV\n0,1,0.5\n1,#N/A,0.7\n2,3,0.9\n");
+  const auto r = run_screen("'" + rules + "' '" + data + "' --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning[csv-error-cell]"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["n_invalid"], 1) << r.out;
+}
+
 }  // namespace
 }  // namespace mountscreen
