@@ -1,7 +1,7 @@
 # One target per folder; edges point one way:
 #   diag <- model <- modal <- axes, response <- analysis <- sampling
 #   diag <- io (dataset I/O: knows nothing of physics or rules)
-#   screen <- report (HTML)
+#   screen <- discover (rank, suggest) <- report (HTML)
 #   memory: malloc on huge pages for the `screen` program, used by no library
 #   cli uses them all
 add_subdirectory(diag)
@@ -16,5 +16,6 @@ add_subdirectory(io)
 add_subdirectory(generate)
 add_subdirectory(expr)
 add_subdirectory(screen)
+add_subdirectory(discover)
 add_subdirectory(report)
 add_subdirectory(cli)

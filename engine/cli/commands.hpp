@@ -27,5 +27,7 @@ void add_tune_command(CLI::App& app, Dispatch& dispatch);
 void add_check_command(CLI::App& app, Dispatch& dispatch);
 void add_inspect_command(CLI::App& app, Dispatch& dispatch);
 void add_convert_command(CLI::App& app, Dispatch& dispatch);
+void add_rank_command(CLI::App& app, Dispatch& dispatch);
+void add_suggest_command(CLI::App& app, Dispatch& dispatch);
 
 }  // namespace mountscreen::cli

@@ -23,6 +23,8 @@ constexpr Command kCommands[] = {
     {"run", mountscreen::cli::add_screen_command},
     {"compare", mountscreen::cli::add_compare_command},
     {"tune", mountscreen::cli::add_tune_command},
+    {"rank", mountscreen::cli::add_rank_command},
+    {"suggest", mountscreen::cli::add_suggest_command},
     {"check", mountscreen::cli::add_check_command},
     {"generate", mountscreen::cli::add_generate_command},
     {"schema", mountscreen::cli::add_schema_command},

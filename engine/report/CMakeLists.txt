@@ -86,8 +86,8 @@ report_embed(${REPORT_CHARTS_CPP} chart_templates "Embedding the compiled charts
 set(REPORT_KERNEL_CPP ${CMAKE_CURRENT_BINARY_DIR}/report_kernel.cpp)
 report_embed(${REPORT_KERNEL_CPP} cloud_kernel "Embedding the point cloud painter into the report" ${REPORT_KERNEL_B64})
 
-add_library(mountscreen_report report.cpp report_page.cpp ${REPORT_ASSETS_CPP} ${REPORT_CHARTS_CPP} ${REPORT_KERNEL_CPP})
+add_library(mountscreen_report report.cpp report_page.cpp discovery_report.cpp ${REPORT_ASSETS_CPP} ${REPORT_CHARTS_CPP} ${REPORT_KERNEL_CPP})
 target_include_directories(mountscreen_report PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mountscreen_report
-  PUBLIC mountscreen_screen
+  PUBLIC mountscreen_screen mountscreen_discover
   PRIVATE nlohmann_json::nlohmann_json mountscreen_fmt mountscreen_options)

@@ -102,3 +102,25 @@ export const scatter = {
   // No aria descriptions: the canvas renderer does not use them.
   config: {aria: false},
 };
+
+// The discovery ranking (`screen suggest --report`): one horizontal bar per candidate,
+// its RPI at the search's objective, coloured by its kind (the reference rule set, the
+// line candidates, the best single limits of the ranking), best at the top.
+// Datasets: bars {label, kind, rpi, order}.
+const kinds = {reference: '#7f7f7f', line: '#1f77b4', 'single limit': '#ff7f0e'};
+export const ranking = {
+  $schema: 'https://vega.github.io/schema/vega-lite/v5.json',
+  width: 560,
+  height: {step: 16},
+  title: {text: '@title@', subtitle: '@subtitle@'},
+  data: {name: 'bars'},
+  mark: {type: 'bar'},
+  encoding: {
+    y: {field: 'label', type: 'nominal', title: null, sort: {field: 'order'}, axis: {labelLimit: 420}},
+    x: {field: 'rpi', type: 'quantitative', title: '@axis@', scale: {zero: true}},
+    color: {field: 'kind', type: 'nominal', title: null,
+            scale: {domain: Object.keys(kinds), range: Object.values(kinds)}, legend: {orient: 'bottom-right'}},
+    tooltip: [{field: 'label'}, {field: 'kind'}, {field: 'rpi', format: '.4f'}],
+  },
+  config: {aria: false},
+};

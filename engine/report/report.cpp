@@ -558,7 +558,16 @@ std::string render_html(const screen::ScreenRun& run, const std::vector<const ex
     model["rule_sets"].push_back(std::move(js));
   }
 
+  if (!options.ranking.empty()) {
+    json bars = json::array();
+    for (const auto& b : options.ranking) bars.push_back({{"label", b.label}, {"kind", b.kind}, {"rpi", num(b.rpi)}});
+    model["ranking"] = {{"title", options.ranking_title}, {"subtitle", options.ranking_subtitle},
+                        {"axis", options.ranking_axis}, {"bars", std::move(bars)}};
+  }
+
   PageInput page;
+  page.ranking = !options.ranking.empty();
+  page.discovery_html = options.discovery_html;
   // ASCII only (\u escapes): one character beyond Latin-1 would make Chromium hold the
   // page's text as two-byte strings, which parse slower (ascii_scripts.mjs).
   page.model = model.dump(-1, ' ', true);

@@ -21,6 +21,7 @@
 
 #include "engine/expr/bound.hpp"
 #include "engine/screen/dataset.hpp"
+#include "engine/discover/suggest.hpp"
 #include "engine/screen/screening.hpp"
 
 namespace mountscreen::report {
@@ -51,6 +52,15 @@ struct ReportOptions {
   std::string generated_at;  // shown in the header; empty: now (UTC)
   std::size_t max_points = 20000;  // per scatterplot
   int target_bins = 60;            // histogram bins (rounded to a "nice" width)
+  // Discovery (`screen suggest --report`): a ranking bar chart and a section of HTML
+  // before the histograms; none when `ranking` is empty.
+  struct RankingBar {
+    std::string label, kind;  // kind: "reference", "line" or "single limit"
+    double rpi = 0.0;
+  };
+  std::vector<RankingBar> ranking;
+  std::string ranking_title, ranking_subtitle, ranking_axis;
+  std::string discovery_html;
 };
 
 // The default scatter plane of a rule set (see ReportOptions::scatter); empty names
@@ -63,5 +73,13 @@ ScatterPair default_scatter(const expr::RuleSet& rules);
 // has checked them with resolve_scatter before screening).
 std::string render_html(const screen::ScreenRun& run, const std::vector<const expr::RuleSet*>& sets,
                         const screen::Dataset& data, const ReportOptions& options);
+
+// The report of `screen suggest --report OUT.html`: the ranking of the candidates (the
+// reference, the lines, the best single limits) as a bar chart, the winner's figures on
+// each part, then the page of `screen compare REF.req suggested.req DATA` (Table 2, the
+// winner's histogram beside the reference's, the winner's scatterplot with its line).
+// Reads the dataset once more (the rule sets are evaluated again, keeping every row).
+std::string render_discovery_html(const discover::SuggestResult& result, const screen::Dataset& data,
+                                  ReportOptions options);
 
 }  // namespace mountscreen::report

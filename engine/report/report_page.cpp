@@ -385,6 +385,16 @@ constexpr std::string_view kPageScript = R"JS(
   const maxAll = Math.max(1, ...B.all);
   const fmt = (v) => (v === null ? 'undefined' : (Math.abs(v) >= 100 ? v.toFixed(1) : Number(v.toPrecision(4)).toString()));
 
+  // The discovery ranking (screen suggest --report), when the model has one.
+  if (M.ranking) {
+    const R = M.ranking;
+    const spec = chart(T.ranking, {title: R.title, subtitle: R.subtitle, axis: R.axis},
+                       {bars: R.bars.map((b, i) => Object.assign({order: i}, b))});
+    const el = document.getElementById('ranking');
+    el.dataset.expectedBars = String(R.bars.length);
+    jobs.push(embed(el, spec, 'svg'));
+  }
+
   const hists = document.getElementById('histograms');
   M.rule_sets.forEach((s, si) => {
     const bars = [];
@@ -572,6 +582,8 @@ constexpr std::string_view kPageScript = R"JS(
 
 }  // namespace
 
+std::string html_escape(std::string_view s) { return esc(s); }
+
 std::string render_page(const PageInput& in) {
   const auto& run = *in.run;
   const auto& sets = *in.sets;
@@ -628,6 +640,8 @@ std::string render_page(const PageInput& in) {
   h += "<p class=\"note\">BT: setups at or below the threshold; AT-I: above it but included; BT-E: below it but "
        "excluded; RPI = (AT-I + BT-E) / BT, lower is better (docs/screening.md).</p>\n";
 
+  h += in.discovery_html;
+  if (in.ranking) h += "<h2>Ranking</h2>\n<div class=\"chart ranking\" id=\"ranking\"></div>\n";
   h += "<h2>Histograms</h2>\n<div class=\"charts\" id=\"histograms\"></div>\n";
   h += "<h2>Scatterplots</h2>\n<div class=\"charts\" id=\"scatterplots\"></div>\n";
 

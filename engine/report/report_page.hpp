@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -20,8 +21,13 @@ struct PageInput {
   std::vector<std::pair<std::string, std::string>> metadata;
   std::string version;
   std::string generated_at;
+  bool ranking = false;         // the model has a discovery ranking: a chart for it
+  std::string discovery_html;   // the discovery section (suggest --report), before the charts
 };
 
 std::string render_page(const PageInput& in);
+
+// Text escaped for HTML element content and attribute values.
+std::string html_escape(std::string_view s);
 
 }  // namespace mountscreen::report
