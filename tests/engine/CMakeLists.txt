@@ -56,3 +56,6 @@ mountscreen_add_test(golden_rules_test SOURCES screen/golden_rules_test.cpp LIBS
 
 mountscreen_add_test(report_test SOURCES report/report_test.cpp
   LIBS mountscreen_report mountscreen_test_support nlohmann_json::nlohmann_json LABELS report)
+
+mountscreen_add_test(discover_rank_test SOURCES discover/rank_test.cpp LIBS mountscreen_discover mountscreen_test_support)
+mountscreen_add_test(discover_suggest_test SOURCES discover/suggest_test.cpp LIBS mountscreen_discover mountscreen_test_support)
