@@ -13,14 +13,44 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t kGroup = 16;  // columns read per pass over the dataset
 
-bool counted(const RowMask& mask, std::size_t i) { return mask.empty() || mask[i] != 0; }
 
-// Average ranks (1-based; ties share the mean of their ranks) of v.
-std::vector<double> average_ranks(const std::vector<double>& v) {
-  std::vector<std::uint32_t> order(v.size());
-  for (std::uint32_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return v[a] < v[b]; });
-  std::vector<double> r(v.size());
+// The valid rows of v (mask, v and other non-NaN) in the order of v's values: a radix
+// sort on (float key << 32 | row), three 11-bit passes over the float key, then each run
+// of equal float keys sorted by the exact double (the float rounding is monotone, so
+// this is the exact order). `a`, `b`: scratch, reused by the caller.
+void sort_rows(const std::vector<double>& v, const std::vector<double>& other, const RowMask& mask,
+               std::vector<std::uint64_t>& a, std::vector<std::uint64_t>& b, std::vector<std::uint32_t>& order) {
+  a.clear();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if ((mask.empty() || mask[i]) && !std::isnan(v[i]) && !std::isnan(other[i])) {
+      const auto f = std::bit_cast<std::uint32_t>(static_cast<float>(v[i] + 0.0));
+      const std::uint32_t key = (f & 0x80000000u) ? ~f : (f | 0x80000000u);
+      a.push_back((std::uint64_t{key} << 32) | i);
+    }
+  }
+  b.resize(a.size());
+  for (int shift = 32; shift < 64; shift += 11) {
+    std::vector<std::uint32_t> count(2049, 0);
+    for (const std::uint64_t x : a) ++count[((x >> shift) & 2047) + 1];
+    if (count[((a.empty() ? 0 : a[0] >> shift) & 2047) + 1] == a.size()) continue;  // one digit: nothing to move
+    for (std::size_t d = 1; d <= 2048; ++d) count[d] += count[d - 1];
+    for (const std::uint64_t x : a) b[count[(x >> shift) & 2047]++] = x;
+    a.swap(b);
+  }
+  order.resize(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) order[i] = static_cast<std::uint32_t>(a[i]);
+  for (std::size_t i = 0; i < a.size();) {
+    std::size_t j = i + 1;
+    while (j < a.size() && (a[j] >> 32) == (a[i] >> 32)) ++j;
+    if (j - i > 1)
+      std::sort(order.begin() + static_cast<std::ptrdiff_t>(i), order.begin() + static_cast<std::ptrdiff_t>(j),
+                [&](std::uint32_t x, std::uint32_t y) { return v[x] < v[y]; });
+    i = j;
+  }
+}
+
+// Average ranks (1-based; ties share the mean of their ranks) per row, from the order.
+void average_ranks(const std::vector<double>& v, const std::vector<std::uint32_t>& order, std::vector<double>& r) {
   for (std::size_t i = 0; i < order.size();) {
     std::size_t j = i + 1;
     while (j < order.size() && v[order[j]] == v[order[i]]) ++j;
@@ -28,23 +58,29 @@ std::vector<double> average_ranks(const std::vector<double>& v) {
     for (std::size_t k = i; k < j; ++k) r[order[k]] = mean;
     i = j;
   }
-  return r;
 }
 
-double pearson(const std::vector<double>& a, const std::vector<double>& b) {
-  const auto n = static_cast<double>(a.size());
+// Pearson's correlation of a and b over the rows listed.
+double pearson(const std::vector<double>& a, const std::vector<double>& b, const std::vector<std::uint32_t>& rows) {
+  const auto n = static_cast<double>(rows.size());
   double ma = 0, mb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i], mb += b[i];
+  for (const std::uint32_t i : rows) ma += a[i], mb += b[i];
   ma /= n;
   mb /= n;
   double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
+  for (const std::uint32_t i : rows) {
     sab += (a[i] - ma) * (b[i] - mb);
     saa += (a[i] - ma) * (a[i] - ma);
     sbb += (b[i] - mb) * (b[i] - mb);
   }
   return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : kNaN;
 }
+
+struct Scratch {
+  std::vector<std::uint64_t> a, b;
+  std::vector<std::uint32_t> order, metric_order;
+  std::vector<double> ranks, metric_ranks;
+};
 
 // The better of two objective values (lower RPI; NaN is worst).
 bool better(double a, double b) { return !std::isnan(a) && (std::isnan(b) || a < b); }
@@ -85,70 +121,131 @@ double RankEntry::objective(Objective o) const {
 }
 
 double spearman(const std::vector<double>& a, const std::vector<double>& b, const RowMask& mask) {
-  std::vector<double> x, y;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    if (counted(mask, i) && !std::isnan(a[i]) && !std::isnan(b[i])) {
-      x.push_back(a[i]);
-      y.push_back(b[i]);
-    }
-  }
-  if (x.size() < 2) return kNaN;
-  return pearson(average_ranks(x), average_ranks(y));
+  Scratch w;
+  sort_rows(a, b, mask, w.a, w.b, w.order);
+  sort_rows(b, a, mask, w.a, w.b, w.metric_order);
+  if (w.order.size() < 2) return kNaN;
+  w.ranks.resize(a.size());
+  w.metric_ranks.resize(a.size());
+  average_ranks(a, w.order, w.ranks);
+  average_ranks(b, w.metric_order, w.metric_ranks);
+  return pearson(w.ranks, w.metric_ranks, w.order);
 }
 
-RankEntry rank_column(const std::string& name, const std::vector<double>& values,
-                      const std::vector<double>& metric, const RowMask& mask, std::int64_t n,
-                      double limit, Objective objective, std::string* skipped) {
+RankContext::RankContext(const std::vector<double>& metric_values, RowMask rows, std::int64_t n_included,
+                         double limit_threshold)
+    : metric(metric_values), mask(std::move(rows)), n(n_included), limit(limit_threshold) {
+  Scratch w;
+  sort_rows(metric, metric, mask, w.a, w.b, w.order);
+  valid = static_cast<std::int64_t>(w.order.size());
+  metric_ranks.assign(metric.size(), kNaN);
+  average_ranks(metric, w.order, metric_ranks);
+  if (n >= 1 && n <= valid) switch_over = metric[w.order[static_cast<std::size_t>(n - 1)]];
+}
+
+RankEntry rank_column(const std::string& name, const std::vector<double>& values, const RankContext& ctx,
+                      Objective objective, std::string* skipped) {
+  thread_local Scratch w;
   RankEntry e;
   e.column = name;
-  Scorer scorer(metric);
-  std::uint8_t* flags = scorer.flags();
-  std::vector<double> v;
-  v.reserve(values.size());
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    const bool ok = counted(mask, i) && !std::isnan(values[i]) && !std::isnan(metric[i]);
-    flags[i] = ok ? screen::kValid : 0;
-    if (ok) v.push_back(values[i]);
-  }
-  const auto valid = static_cast<std::int64_t>(v.size());
+  sort_rows(values, ctx.metric, ctx.mask, w.a, w.b, w.order);
+  const auto valid = static_cast<std::int64_t>(w.order.size());
+  const std::int64_t n = ctx.n;
   if (valid < 2 || n < 1 || n >= valid) {
     *skipped = fmt::format("{} valid rows: cannot include {}", valid, n);
     return e;
   }
-  const auto [lo, hi] = std::minmax_element(v.begin(), v.end());
-  if (*lo == *hi) {
+  const auto at = [&](std::int64_t k) { return values[w.order[static_cast<std::size_t>(k)]]; };
+  if (at(0) == at(valid - 1)) {
     *skipped = "constant";
     return e;
   }
   // The n-th smallest and the one after it (for <=), the n-th largest and the one
-  // before it (for >=), by selection.
-  const auto k = static_cast<std::size_t>(n);
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k - 1), v.end());
-  const double le_in = v[k - 1];
-  const double le_out = *std::min_element(v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  const std::size_t g = v.size() - k;  // rank of the n-th largest
-  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(g), v.end());
-  const double ge_in = v[g];
-  const double ge_out = *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(g));
+  // before it (for >=).
+  const double le_in = at(n - 1), le_out = at(n);
+  const double ge_in = at(valid - n), ge_out = at(valid - n - 1);
   const double t_le = le_in == le_out ? le_in : le_in + (le_out - le_in) / 2.0;
   const double t_ge = ge_in == ge_out ? ge_in : ge_out + (ge_in - ge_out) / 2.0;
 
-  auto measure = [&](bool le, double t) {
-    for (std::size_t i = 0; i < values.size(); ++i) {
-      const bool in = le ? values[i] <= t : values[i] >= t;
-      flags[i] = static_cast<std::uint8_t>((flags[i] & screen::kValid) | (in && (flags[i] & screen::kValid) ? screen::kIncluded : 0));
+  // The switch-over threshold of the rows valid here: the shared one when they are the
+  // metric's valid rows, else their own order statistic.
+  const bool shared = valid == ctx.valid;
+  double t_star = ctx.switch_over;
+  const std::vector<double>* mranks = &ctx.metric_ranks;
+  if (!shared) {
+    sort_rows(ctx.metric, values, ctx.mask, w.a, w.b, w.metric_order);
+    t_star = ctx.metric[w.metric_order[static_cast<std::size_t>(n - 1)]];
+    w.metric_ranks.assign(values.size(), kNaN);
+    average_ranks(ctx.metric, w.metric_order, w.metric_ranks);
+    mranks = &w.metric_ranks;
+  }
+  // One pass: the included and acceptable counts of both directions at both thresholds.
+  std::int64_t bt = 0, bl = 0, in_le = 0, in_ge = 0, ok_le = 0, ok_ge = 0, okl_le = 0, okl_ge = 0;
+  const bool has_limit = !std::isnan(ctx.limit);
+  for (const std::uint32_t i : w.order) {
+    const double m = ctx.metric[i], v = values[i];
+    const std::int64_t good = m <= t_star ? 1 : 0, good_l = m <= ctx.limit ? 1 : 0;
+    const std::int64_t le = v <= t_le ? 1 : 0, ge = v >= t_ge ? 1 : 0;
+    bt += good;
+    bl += good_l;
+    in_le += le;
+    in_ge += ge;
+    ok_le += le & good;
+    ok_ge += ge & good;
+    okl_le += le & good_l;
+    okl_ge += ge & good_l;
+  }
+  auto figures = [&](bool is_le, std::int64_t included, std::int64_t ok, std::int64_t ok_l, double t) {
+    Figures f;
+    f.counts.total = static_cast<std::int64_t>(values.size());
+    f.counts.valid = valid;
+    f.counts.invalid = f.counts.total - valid;
+    f.counts.included = included;
+    f.counts.excluded = valid - included;
+    if (included == 0 || included == valid) {
+      // A tie at the threshold took every row in: screen's own words for why.
+      Scorer sc(ctx.metric);
+      for (std::size_t i = 0; i < values.size(); ++i) sc.flags()[i] = 0;
+      for (const std::uint32_t i : w.order) {
+        const bool in = is_le ? values[i] <= t : values[i] >= t;
+        sc.flags()[i] = static_cast<std::uint8_t>(screen::kValid | (in ? screen::kIncluded : 0));
+      }
+      return sc.score(ctx.limit);
     }
-    return scorer.score(limit);
+    // At equal inclusion the switch-over threshold is the order statistic of rank
+    // #included among the valid rows (docs/screening.md): t_star when no tie moved it.
+    double so = t_star;
+    if (included != n) {
+      std::vector<double> m;
+      for (const std::uint32_t i : w.order) m.push_back(ctx.metric[i]);
+      std::nth_element(m.begin(), m.begin() + (included - 1), m.end());
+      so = m[static_cast<std::size_t>(included - 1)];
+      std::int64_t b = 0, o = 0;
+      for (const std::uint32_t i : w.order) {
+        const bool in = is_le ? values[i] <= t : values[i] >= t;
+        b += ctx.metric[i] <= so;
+        o += in && ctx.metric[i] <= so;
+      }
+      f.switch_over.defined = true;
+      f.switch_over.at = screen::at_from_counts(so, b, included, o);
+    } else {
+      f.switch_over.defined = true;
+      f.switch_over.at = screen::at_from_counts(so, bt, included, ok);
+    }
+    if (has_limit) f.limit = screen::at_from_counts(ctx.limit, bl, included, ok_l);
+    return f;
   };
   RankEntry le = e, ge = e;
   le.direction = "<=";
   le.threshold = t_le;
-  le.figures = measure(true, t_le);
+  le.figures = figures(true, in_le, ok_le, okl_le, t_le);
   ge.direction = ">=";
   ge.threshold = t_ge;
-  ge.figures = measure(false, t_ge);
+  ge.figures = figures(false, in_ge, ok_ge, okl_ge, t_ge);
   RankEntry best = better(ge.objective(objective), le.objective(objective)) ? ge : le;
-  best.spearman = spearman(values, metric, mask);
+  w.ranks.resize(values.size());
+  average_ranks(values, w.order, w.ranks);
+  best.spearman = pearson(w.ranks, *mranks, w.order);
   return best;
 }
 
@@ -163,6 +260,7 @@ RankResult rank(const screen::Dataset& data, const RankRequest& request) {
       request.columns.empty() ? candidate_columns(data, request.target.metric, request.params) : request.columns;
   std::vector<std::vector<double>> metric;
   read_columns(data, {request.target.metric}, metric);
+  const RankContext ctx(metric[0], request.rows, request.target.n, request.target.limit);
 
   struct Slot {
     RankEntry entry;
@@ -176,8 +274,7 @@ RankResult rank(const screen::Dataset& data, const RankRequest& request) {
     read_columns(data, group, cols);
     parallel_for(group.size(), request.threads, [&](std::size_t k) {
       Slot& s = slots[g0 + k];
-      s.entry = rank_column(group[k], cols[k], metric[0], request.rows, request.target.n,
-                            request.target.limit, request.objective, &s.skipped);
+      s.entry = rank_column(group[k], cols[k], ctx, request.objective, &s.skipped);
     });
   }
   // Twins: a column equal row for row to an earlier one is listed under it. Candidates

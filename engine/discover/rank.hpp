@@ -9,7 +9,8 @@
 // equal inclusion the switch-over threshold is the metric's n-th smallest value
 // whatever the rule, so the ranking compares rules on one threshold.
 // Spearman's rho: Pearson's correlation of the average ranks of c and the metric.
-// Cost per column: two selections and a sort (for rho) of the valid rows.
+// Cost per column: a radix sort of the valid rows (thresholds and ranks from it) and
+// one counting pass.
 #pragma once
 
 #include <cstdint>
@@ -58,11 +59,26 @@ struct RankResult {
 // Reads the columns in groups (memory: the metric, the ids and 16 columns at a time).
 RankResult rank(const screen::Dataset& data, const RankRequest& request);
 
-// One column's entry, from its values and the metric (both per row); `mask` as
-// RankRequest::rows. Empty `reason` when skipped (a constant column, too few rows).
-RankEntry rank_column(const std::string& name, const std::vector<double>& values,
-                      const std::vector<double>& metric, const RowMask& mask, std::int64_t n,
-                      double limit, Objective objective, std::string* skipped);
+// What every column of one ranking shares: the metric per row, the rows counted, the
+// inclusion n and the limit; the metric's average ranks and its switch-over threshold
+// over its valid rows, computed once.
+struct RankContext {
+  RankContext(const std::vector<double>& metric, RowMask mask, std::int64_t n, double limit);
+  const std::vector<double>& metric;  // not owned; outlives this
+  RowMask mask;
+  std::int64_t n = 0;
+  double limit = 0.0;
+  std::int64_t valid = 0;             // rows with a metric (in the mask)
+  double switch_over = 0.0;           // the metric's n-th smallest over them
+  std::vector<double> metric_ranks;   // per row (NaN where invalid)
+};
+
+// One column's entry, from its values per row. Empty `skipped` unless skipped (a
+// constant column, too few valid rows). The figures are counted in one pass over the
+// valid rows with screen::at_from_counts (a tie at a threshold that takes every row in
+// is measured with screen::switchover itself).
+RankEntry rank_column(const std::string& name, const std::vector<double>& values, const RankContext& ctx,
+                      Objective objective, std::string* skipped);
 
 // Spearman's rank correlation over the rows where both are non-NaN and mask holds.
 double spearman(const std::vector<double>& a, const std::vector<double>& b, const RowMask& mask);

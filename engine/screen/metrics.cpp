@@ -34,9 +34,6 @@ Counts count(const RuleSetRows& rows) {
   return c;
 }
 
-namespace {
-
-// bt: acceptable rows (valid, metric <= t); included_ok: those of them included.
 AtThreshold at_from_counts(double t, std::int64_t bt, std::int64_t included,
                            std::int64_t included_ok) {
   AtThreshold a;
@@ -50,6 +47,8 @@ AtThreshold at_from_counts(double t, std::int64_t bt, std::int64_t included,
   a.recall = a.bt > 0 ? static_cast<double>(included_ok) / static_cast<double>(a.bt) : kNaN;
   return a;
 }
+
+namespace {
 
 // Why the switch-over is undefined for these counts, or nullptr.
 const char* switchover_undefined(const Counts& c) {

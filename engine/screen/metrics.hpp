@@ -40,6 +40,10 @@ struct Switchover {
 };
 
 Counts count(const RuleSetRows& rows);
+// The figures at threshold t from its counts: bt acceptable rows (valid, metric <= t),
+// `included` rows included, `included_ok` of them acceptable (for callers that count
+// the rows themselves, e.g. discovery's fused passes over many candidates).
+AtThreshold at_from_counts(double t, std::int64_t bt, std::int64_t included, std::int64_t included_ok);
 AtThreshold at_threshold(const RuleSetRows& rows, double threshold);
 Switchover switchover(const RuleSetRows& rows);
 
