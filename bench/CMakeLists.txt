@@ -31,3 +31,9 @@ target_link_libraries(screen_server PRIVATE
 if(MOUNTSCREEN_STATIC_PROGRAM)
   target_link_options(screen_server PRIVATE -static)
 endif()
+
+# Requirement discovery (docs/discovery.md): bench/discover_vs_numpy.sh times `screen
+# rank` and `screen suggest` beside a NumPy brute-force scan of the same pairs, whose
+# input discover_dump writes.
+add_executable(discover_dump discover_dump.cpp)
+target_link_libraries(discover_dump PRIVATE mountscreen_discover mountscreen_options)

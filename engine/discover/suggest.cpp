@@ -361,6 +361,7 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
     for (std::size_t b = a + 1; b < names.size(); ++b) pairs.push_back({a, b, {}, kNaN});
   res.pairs = pairs.size();
   res.columns = names.size();
+  res.searched = names;
   parallel_for(pairs.size(), req.threads, [&](std::size_t k) {
     PairScore& ps = pairs[k];
     PairRows p = gather(t, ps.a, ps.b, sample_rows);
@@ -633,6 +634,7 @@ std::string render_json(const SuggestResult& r) {
   j["objective"] = objective_name(r.objective);
   j["search_n_included"] = r.search_n;
   j["pairs"] = r.pairs;
+  j["columns"] = r.searched;
   auto& cands = j["candidates"] = nlohmann::ordered_json::array();
   for (const Candidate& c : r.candidates) {
     nlohmann::ordered_json e;

@@ -87,6 +87,7 @@ struct SuggestResult {
   RankResult ranking;         // on the search part: the columns searched are its top K
   std::size_t pairs = 0;      // pairs searched
   std::size_t columns = 0;    // columns paired
+  std::vector<std::string> searched;  // their names, in rank order
   std::vector<Candidate> candidates;  // best first; [0] is the winner
   std::string rule_text;              // the winner as a .req file
   screen::ScreenReport compare;       // the reference (if any) and the written rule

@@ -119,7 +119,7 @@ export const ranking = {
     y: {field: 'label', type: 'nominal', title: null, sort: {field: 'order'}, axis: {labelLimit: 420}},
     x: {field: 'rpi', type: 'quantitative', title: '@axis@', scale: {zero: true}},
     color: {field: 'kind', type: 'nominal', title: null,
-            scale: {domain: Object.keys(kinds), range: Object.values(kinds)}, legend: {orient: 'bottom-right'}},
+            scale: {domain: Object.keys(kinds), range: Object.values(kinds)}, legend: {orient: 'top'}},
     tooltip: [{field: 'label'}, {field: 'kind'}, {field: 'rpi', format: '.4f'}],
   },
   config: {aria: false},

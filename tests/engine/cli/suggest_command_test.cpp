@@ -45,6 +45,10 @@ TEST(SuggestCommand, WhatItPrintsForTheWinnerIsWhatCompareOfTheWrittenFilePrints
   EXPECT_FALSE(js["candidates"].empty());
   for (const char* part : {"search", "check", "whole"}) EXPECT_TRUE(js["winner"].contains(part)) << part;
   EXPECT_EQ(js["winner"]["whole"]["n_included"], js["winner"]["whole"]["reference"]["n_included"]);
+  // The shipped rules/suggested.req keeps binding to what `screen generate` writes.
+  const auto shipped = run_screen("compare '" + bench + "' '" + src + "/rules/suggested.req' '" + data +
+                                  "' --limit-from '" + bench + "' --format json");
+  EXPECT_EQ(shipped.exit_code, 0) << shipped.err;
   fs::remove_all(dir);
 }
 
