@@ -50,28 +50,39 @@ void sort_rows(const std::vector<double>& v, const std::vector<double>& other, c
 }
 
 // Average ranks (1-based; ties share the mean of their ranks) per row, from the order.
-void average_ranks(const std::vector<double>& v, const std::vector<std::uint32_t>& order, std::vector<double>& r) {
+// Floats hold them exactly (k or k + 1/2 for k < 2^23).
+void average_ranks(const std::vector<double>& v, const std::vector<std::uint32_t>& order, std::vector<float>& r) {
   for (std::size_t i = 0; i < order.size();) {
     std::size_t j = i + 1;
     while (j < order.size() && v[order[j]] == v[order[i]]) ++j;
-    const double mean = (static_cast<double>(i + 1) + static_cast<double>(j)) / 2.0;
+    const auto mean = static_cast<float>((static_cast<double>(i + 1) + static_cast<double>(j)) / 2.0);
     for (std::size_t k = i; k < j; ++k) r[order[k]] = mean;
     i = j;
   }
 }
 
-// Pearson's correlation of a and b over the rows listed.
-double pearson(const std::vector<double>& a, const std::vector<double>& b, const std::vector<std::uint32_t>& rows) {
-  const auto n = static_cast<double>(rows.size());
-  double ma = 0, mb = 0;
-  for (const std::uint32_t i : rows) ma += a[i], mb += b[i];
-  ma /= n;
-  mb /= n;
+// Spearman's rho from the rows in the order of v (`order`, with `keys` the sorted radix
+// keys sort_rows left: equal values have equal keys, so a run is found without reading
+// v but where two keys tie) and the other variable's average ranks per row. Both rank
+// sets have the mean (rows + 1) / 2, so one pass gives the covariance.
+double rank_correlation(const std::vector<double>& v, const std::vector<std::uint32_t>& order,
+                        const std::vector<std::uint64_t>& keys, const std::vector<float>& other_ranks) {
+  const double mean = (static_cast<double>(order.size()) + 1.0) / 2.0;
   double sab = 0, saa = 0, sbb = 0;
-  for (const std::uint32_t i : rows) {
-    sab += (a[i] - ma) * (b[i] - mb);
-    saa += (a[i] - ma) * (a[i] - ma);
-    sbb += (b[i] - mb) * (b[i] - mb);
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i + 1;
+    while (j < order.size() && (keys[j] >> 32) == (keys[i] >> 32) && v[order[j]] == v[order[i]]) ++j;
+    const double ra = (static_cast<double>(i + 1) + static_cast<double>(j)) / 2.0 - mean;
+    double rb_sum = 0, rb2 = 0;
+    for (std::size_t k = i; k < j; ++k) {
+      const double rb = static_cast<double>(other_ranks[order[k]]) - mean;
+      rb_sum += rb;
+      rb2 += rb * rb;
+    }
+    sab += ra * rb_sum;
+    saa += ra * ra * static_cast<double>(j - i);
+    sbb += rb2;
+    i = j;
   }
   return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : kNaN;
 }
@@ -79,7 +90,7 @@ double pearson(const std::vector<double>& a, const std::vector<double>& b, const
 struct Scratch {
   std::vector<std::uint64_t> a, b;
   std::vector<std::uint32_t> order, metric_order;
-  std::vector<double> ranks, metric_ranks;
+  std::vector<float> metric_ranks;
 };
 
 // The better of two objective values (lower RPI; NaN is worst).
@@ -125,11 +136,10 @@ double spearman(const std::vector<double>& a, const std::vector<double>& b, cons
   sort_rows(a, b, mask, w.a, w.b, w.order);
   sort_rows(b, a, mask, w.a, w.b, w.metric_order);
   if (w.order.size() < 2) return kNaN;
-  w.ranks.resize(a.size());
   w.metric_ranks.resize(a.size());
-  average_ranks(a, w.order, w.ranks);
   average_ranks(b, w.metric_order, w.metric_ranks);
-  return pearson(w.ranks, w.metric_ranks, w.order);
+  sort_rows(a, b, mask, w.a, w.b, w.order);  // again: w.a holds a's sorted keys
+  return rank_correlation(a, w.order, w.a, w.metric_ranks);
 }
 
 RankContext::RankContext(const std::vector<double>& metric_values, RowMask rows, std::int64_t n_included,
@@ -138,7 +148,7 @@ RankContext::RankContext(const std::vector<double>& metric_values, RowMask rows,
   Scratch w;
   sort_rows(metric, metric, mask, w.a, w.b, w.order);
   valid = static_cast<std::int64_t>(w.order.size());
-  metric_ranks.assign(metric.size(), kNaN);
+  metric_ranks.assign(metric.size(), std::numeric_limits<float>::quiet_NaN());
   average_ranks(metric, w.order, metric_ranks);
   if (n >= 1 && n <= valid) switch_over = metric[w.order[static_cast<std::size_t>(n - 1)]];
 }
@@ -171,19 +181,22 @@ RankEntry rank_column(const std::string& name, const std::vector<double>& values
   // metric's valid rows, else their own order statistic.
   const bool shared = valid == ctx.valid;
   double t_star = ctx.switch_over;
-  const std::vector<double>* mranks = &ctx.metric_ranks;
+  const std::vector<float>* mranks = &ctx.metric_ranks;
   if (!shared) {
     sort_rows(ctx.metric, values, ctx.mask, w.a, w.b, w.metric_order);
     t_star = ctx.metric[w.metric_order[static_cast<std::size_t>(n - 1)]];
-    w.metric_ranks.assign(values.size(), kNaN);
+    w.metric_ranks.assign(values.size(), std::numeric_limits<float>::quiet_NaN());
     average_ranks(ctx.metric, w.metric_order, w.metric_ranks);
     mranks = &w.metric_ranks;
   }
   // One pass: the included and acceptable counts of both directions at both thresholds.
   std::int64_t bt = 0, bl = 0, in_le = 0, in_ge = 0, ok_le = 0, ok_ge = 0, okl_le = 0, okl_ge = 0;
   const bool has_limit = !std::isnan(ctx.limit);
-  for (const std::uint32_t i : w.order) {
+  // In row order (sequential reads); the rows are those sort_rows kept.
+  const bool masked = !ctx.mask.empty();
+  for (std::size_t i = 0; i < values.size(); ++i) {
     const double m = ctx.metric[i], v = values[i];
+    if (std::isnan(m) || std::isnan(v) || (masked && !ctx.mask[i])) continue;
     const std::int64_t good = m <= t_star ? 1 : 0, good_l = m <= ctx.limit ? 1 : 0;
     const std::int64_t le = v <= t_le ? 1 : 0, ge = v >= t_ge ? 1 : 0;
     bt += good;
@@ -243,9 +256,8 @@ RankEntry rank_column(const std::string& name, const std::vector<double>& values
   ge.threshold = t_ge;
   ge.figures = figures(false, in_ge, ok_ge, okl_ge, t_ge);
   RankEntry best = better(ge.objective(objective), le.objective(objective)) ? ge : le;
-  w.ranks.resize(values.size());
-  average_ranks(values, w.order, w.ranks);
-  best.spearman = pearson(w.ranks, *mranks, w.order);
+  if (!shared) sort_rows(values, ctx.metric, ctx.mask, w.a, w.b, w.order);  // w.a: values' keys again
+  best.spearman = rank_correlation(values, w.order, w.a, *mranks);
   return best;
 }
 

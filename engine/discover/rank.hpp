@@ -70,7 +70,7 @@ struct RankContext {
   double limit = 0.0;
   std::int64_t valid = 0;             // rows with a metric (in the mask)
   double switch_over = 0.0;           // the metric's n-th smallest over them
-  std::vector<double> metric_ranks;   // per row (NaN where invalid)
+  std::vector<float> metric_ranks;    // per row (NaN where invalid); exact up to 2^23 rows
 };
 
 // One column's entry, from its values per row. Empty `skipped` unless skipped (a

@@ -295,6 +295,7 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
   res.n_rows = data.num_rows();
   res.target = req.target;
   res.objective = req.objective;
+  res.terms = req.terms;
   const Target& target = req.target;
 
   // The split, by id.
@@ -676,6 +677,8 @@ std::string render_text(const SuggestResult& r) {
     out += fmt::format("{:>4}  {:<64} {:>8} {:>8}\n", k + 1, rule_of(c), rpi_text(c.search, false),
                        rpi_text(c.search, true));
   }
+  if (r.terms >= 2 && !r.candidates.front().extra)
+    out += "\n--terms 2: no single limit on another of the columns improved the winner's line on the search part\n";
   out += "\nthe winner on each part (included; switch-over RPI; limit RPI):\n";
   for (const PartFigures& p : r.parts) {
     out += fmt::format("  {:<6} {:>8} rows: {:>8} incl  {}  {}", p.part, p.rows, p.rule.counts.included,

@@ -84,6 +84,7 @@ struct SuggestResult {
   Target target;
   Objective objective = Objective::switch_over;
   std::int64_t search_n = 0;  // the inclusion on the search part
+  int terms = 1;
   RankResult ranking;         // on the search part: the columns searched are its top K
   std::size_t pairs = 0;      // pairs searched
   std::size_t columns = 0;    // columns paired
