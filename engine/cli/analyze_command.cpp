@@ -8,7 +8,7 @@
 
 #include "engine/analysis/analysis.hpp"
 #include "engine/cli/commands.hpp"
-#include "engine/io/output_file.hpp"
+#include "engine/io/atomic_file.hpp"
 #include "engine/model/setup_file.hpp"
 #include "engine/response/time_stepping.hpp"
 
@@ -104,6 +104,7 @@ std::string render_text(const Setup& setup, const Analysis& a) {
 
 int run(const AnalyzeOptions& opt) {
   const Setup setup = load_setup_file(opt.setup_path);
+  std::fputs(mountscreen::render_text(setup.warnings, setup.source_text).c_str(), stderr);
   const Model model(setup);
   auto ws = std::make_unique<AnalysisWorkspace>();
   Analysis a;

@@ -13,7 +13,7 @@
 #include "engine/cli/commands.hpp"
 #include "engine/cli/discover_options.hpp"
 #include "engine/discover/suggest.hpp"
-#include "engine/io/output_file.hpp"
+#include "engine/io/atomic_file.hpp"
 #include "engine/report/report.hpp"
 
 namespace mountscreen::cli {

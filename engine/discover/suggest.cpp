@@ -11,7 +11,7 @@
 #include <numbers>
 #include <random>
 
-#include "engine/io/output_file.hpp"
+#include "engine/io/atomic_file.hpp"
 
 namespace mountscreen::discover {
 

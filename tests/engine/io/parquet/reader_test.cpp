@@ -2,6 +2,7 @@
 // every fixture must reproduce DuckDB's summary and, value by value, the row dumps
 // that DuckDB and hyparquet agree on. Then projection, part directories, statistics
 // and bad input.
+#include "engine/exec/executor.hpp"
 #include "engine/io/parquet/reader.hpp"
 
 #include <gtest/gtest.h>
@@ -47,6 +48,10 @@ std::vector<FixtureCase> manifest() {
   // Written for this project by DuckDB 1.5.6 (see tests/data/parquet/EXTRA.md).
   out.push_back({"int_annotations", "int_annotations.rows.jsonl", 3000});
   out.push_back({"logical_types", "logical_types.rows.jsonl", 2500});
+  // Built by hand (reader_conformance_test.cpp); summaries and rows as DuckDB reads them.
+  out.push_back({"bool_rle", "bool_rle.rows.jsonl", 104});
+  out.push_back({"v2_empty_values", "v2_empty_values.rows.jsonl", 1});
+  out.push_back({"column_chunk_kv", "column_chunk_kv.rows.jsonl", 3});
   return out;
 }
 
@@ -274,7 +279,8 @@ TEST(ParquetReader, ThreadsAndBatchingDoNotChangeWhatIsRead) {
   const std::string file = fixture("flat_rowgroups.parquet");
   const auto serial = ParquetReader::open(file);
   ReaderOptions o;
-  o.threads = 3;
+  exec::Executor o_executor(3);
+  o.executor = &o_executor;
   const auto parallel = ParquetReader::open(file, o);
   std::vector<std::size_t> cols(serial.schema().size());
   for (std::size_t i = 0; i < cols.size(); ++i) cols[i] = cols.size() - 1 - i;  // any order
