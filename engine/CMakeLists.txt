@@ -2,7 +2,7 @@
 #   diag <- model <- modal <- axes, response <- analysis <- sampling
 #   exec (the threads of a run) <- io, generate, screen
 #   diag <- io (dataset I/O: knows nothing of physics or rules)
-#   screen <- report (HTML)
+#   screen <- discover (rank, suggest) <- report (HTML)
 #   cli uses them all
 add_subdirectory(diag)
 add_subdirectory(exec)
@@ -16,5 +16,6 @@ add_subdirectory(io)
 add_subdirectory(generate)
 add_subdirectory(expr)
 add_subdirectory(screen)
+add_subdirectory(discover)
 add_subdirectory(report)
 add_subdirectory(cli)

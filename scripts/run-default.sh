@@ -2,8 +2,9 @@
 # The main job on the shipped default: installs the dependencies, builds the `screen`
 # program, analyses the nominal setup, generates its Monte Carlo dataset when it is
 # missing (datasets/nominal.parquet, 100 000 setups), and compares the paper's
-# benchmark and new requirements on it (the paper's Table 2). Each step is announced
-# on stderr, and the build and the generation show their own progress.
+# benchmark and new requirements and the requirement `screen suggest` found
+# (rules/suggested.req) on it (the paper's Table 2). Each step is announced on stderr,
+# and the build and the generation show their own progress.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 step() { printf '\n==> %s\n' "$*" >&2; }
@@ -26,5 +27,5 @@ if [ ! -f datasets/nominal.parquet ]; then
 else
   step "datasets/nominal.parquet exists: not generated again (delete it to regenerate)"
 fi
-step "comparing rules/benchmark.req and rules/new.req on it (the paper's Table 2)"
-"$screen" compare rules/benchmark.req rules/new.req datasets/nominal.parquet --limit-from rules/benchmark.req
+step "comparing rules/benchmark.req, rules/new.req and rules/suggested.req on it (the paper's Table 2)"
+"$screen" compare rules/benchmark.req rules/new.req rules/suggested.req datasets/nominal.parquet --limit-from rules/benchmark.req

@@ -11,9 +11,11 @@ add_executable(screen
   inspect_command.cpp
   convert_command.cpp
   output_format.cpp
-  one_setup.cpp)
+  one_setup.cpp
+  rank_command.cpp
+  suggest_command.cpp)
 target_link_libraries(screen PRIVATE nlohmann_json::nlohmann_json
-  mountscreen_analysis mountscreen_generate mountscreen_screen mountscreen_report mountscreen_io mountscreen_diag CLI11::CLI11 mountscreen_fmt mountscreen_options)
+  mountscreen_analysis mountscreen_generate mountscreen_screen mountscreen_discover mountscreen_report mountscreen_io mountscreen_diag CLI11::CLI11 mountscreen_fmt mountscreen_options)
 target_compile_definitions(screen PRIVATE MOUNTSCREEN_VERSION="${PROJECT_VERSION}")
 if(MOUNTSCREEN_STATIC_PROGRAM)
   # No dynamic loader at start-up: mapping and relocating 13 shared libraries cost

@@ -1,0 +1,396 @@
+#include "engine/discover/rank.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+namespace mountscreen::discover {
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr std::size_t kGroup = 16;  // columns read per pass over the dataset
+
+
+// The valid rows of v (mask, v and other non-NaN) in the order of v's values: a radix
+// sort on (float key << 32 | row), three 11-bit passes over the float key, then each run
+// of equal float keys sorted by the exact double (the float rounding is monotone, so
+// this is the exact order). `a`, `b`: scratch, reused by the caller.
+void sort_rows(const std::vector<double>& v, const std::vector<double>& other, const RowMask& mask,
+               std::vector<std::uint64_t>& a, std::vector<std::uint64_t>& b, std::vector<std::uint32_t>& order) {
+  a.clear();
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if ((mask.empty() || mask[i]) && !std::isnan(v[i]) && !std::isnan(other[i])) {
+      const auto f = std::bit_cast<std::uint32_t>(static_cast<float>(v[i] + 0.0));
+      const std::uint32_t key = (f & 0x80000000u) ? ~f : (f | 0x80000000u);
+      a.push_back((std::uint64_t{key} << 32) | i);
+    }
+  }
+  b.resize(a.size());
+  for (int shift = 32; shift < 64; shift += 11) {
+    std::vector<std::uint32_t> count(2049, 0);
+    for (const std::uint64_t x : a) ++count[((x >> shift) & 2047) + 1];
+    if (count[((a.empty() ? 0 : a[0] >> shift) & 2047) + 1] == a.size()) continue;  // one digit: nothing to move
+    for (std::size_t d = 1; d <= 2048; ++d) count[d] += count[d - 1];
+    for (const std::uint64_t x : a) b[count[(x >> shift) & 2047]++] = x;
+    a.swap(b);
+  }
+  order.resize(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i) order[i] = static_cast<std::uint32_t>(a[i]);
+  for (std::size_t i = 0; i < a.size();) {
+    std::size_t j = i + 1;
+    while (j < a.size() && (a[j] >> 32) == (a[i] >> 32)) ++j;
+    if (j - i > 1)
+      std::sort(order.begin() + static_cast<std::ptrdiff_t>(i), order.begin() + static_cast<std::ptrdiff_t>(j),
+                [&](std::uint32_t x, std::uint32_t y) { return v[x] < v[y]; });
+    i = j;
+  }
+}
+
+// Average ranks (1-based; ties share the mean of their ranks) per row, from the order.
+// Floats hold them exactly (k or k + 1/2 for k < 2^23).
+void average_ranks(const std::vector<double>& v, const std::vector<std::uint32_t>& order, std::vector<float>& r) {
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i + 1;
+    while (j < order.size() && v[order[j]] == v[order[i]]) ++j;
+    const auto mean = static_cast<float>((static_cast<double>(i + 1) + static_cast<double>(j)) / 2.0);
+    for (std::size_t k = i; k < j; ++k) r[order[k]] = mean;
+    i = j;
+  }
+}
+
+// Spearman's rho from the rows in the order of v (`order`, with `keys` the sorted radix
+// keys sort_rows left: equal values have equal keys, so a run is found without reading
+// v but where two keys tie) and the other variable's average ranks per row. Both rank
+// sets have the mean (rows + 1) / 2, so one pass gives the covariance.
+double rank_correlation(const std::vector<double>& v, const std::vector<std::uint32_t>& order,
+                        const std::vector<std::uint64_t>& keys, const std::vector<float>& other_ranks) {
+  const double mean = (static_cast<double>(order.size()) + 1.0) / 2.0;
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < order.size();) {
+    std::size_t j = i + 1;
+    while (j < order.size() && (keys[j] >> 32) == (keys[i] >> 32) && v[order[j]] == v[order[i]]) ++j;
+    const double ra = (static_cast<double>(i + 1) + static_cast<double>(j)) / 2.0 - mean;
+    double rb_sum = 0, rb2 = 0;
+    for (std::size_t k = i; k < j; ++k) {
+      const double rb = static_cast<double>(other_ranks[order[k]]) - mean;
+      rb_sum += rb;
+      rb2 += rb * rb;
+    }
+    sab += ra * rb_sum;
+    saa += ra * ra * static_cast<double>(j - i);
+    sbb += rb2;
+    i = j;
+  }
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : kNaN;
+}
+
+struct Scratch {
+  std::vector<std::uint64_t> a, b;
+  std::vector<std::uint32_t> order, metric_order;
+  std::vector<float> metric_ranks;
+};
+
+// The better of two objective values (lower RPI; NaN is worst).
+bool better(double a, double b) { return !std::isnan(a) && (std::isnan(b) || a < b); }
+
+// Columns equal row for row up to rounding (the symmetric Gamma entries are computed
+// apart and agree to about 1e-15): both NaN, or within 1e-9 of the larger magnitude.
+bool equal_rows(const std::vector<double>& a, const std::vector<double>& b) {
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (std::isnan(a[i]) || std::isnan(b[i])) {
+      if (std::isnan(a[i]) != std::isnan(b[i])) return false;
+      continue;
+    }
+    if (std::abs(a[i] - b[i]) > 1e-9 * std::max(std::abs(a[i]), std::abs(b[i]))) return false;
+  }
+  return true;
+}
+
+// Entries that twins would share: the same included set gives the same counts.
+bool same_figures(const RankEntry& a, const RankEntry& b) {
+  const auto& x = a.figures;
+  const auto& y = b.figures;
+  const bool so = x.switch_over.defined == y.switch_over.defined &&
+                  (!x.switch_over.defined || (x.switch_over.at.at_i == y.switch_over.at.at_i &&
+                                              x.switch_over.at.bt_e == y.switch_over.at.bt_e));
+  const bool li = x.limit.has_value() == y.limit.has_value() &&
+                  (!x.limit || (x.limit->at_i == y.limit->at_i && x.limit->bt_e == y.limit->bt_e));
+  return a.direction == b.direction && x.counts.included == y.counts.included && so && li &&
+         std::abs(a.spearman - b.spearman) <= 1e-9;
+}
+
+}  // namespace
+
+std::string objective_name(Objective o) { return o == Objective::limit ? "limit" : "switch-over"; }
+
+double RankEntry::objective(Objective o) const {
+  if (o == Objective::limit) return figures.limit ? figures.limit->rpi : kNaN;
+  return figures.switch_over.defined ? figures.switch_over.at.rpi : kNaN;
+}
+
+double spearman(const std::vector<double>& a, const std::vector<double>& b, const RowMask& mask) {
+  Scratch w;
+  sort_rows(a, b, mask, w.a, w.b, w.order);
+  sort_rows(b, a, mask, w.a, w.b, w.metric_order);
+  if (w.order.size() < 2) return kNaN;
+  w.metric_ranks.resize(a.size());
+  average_ranks(b, w.metric_order, w.metric_ranks);
+  sort_rows(a, b, mask, w.a, w.b, w.order);  // again: w.a holds a's sorted keys
+  return rank_correlation(a, w.order, w.a, w.metric_ranks);
+}
+
+RankContext::RankContext(const std::vector<double>& metric_values, RowMask rows, std::int64_t n_included,
+                         double limit_threshold)
+    : metric(metric_values), mask(std::move(rows)), n(n_included), limit(limit_threshold) {
+  Scratch w;
+  sort_rows(metric, metric, mask, w.a, w.b, w.order);
+  valid = static_cast<std::int64_t>(w.order.size());
+  metric_ranks.assign(metric.size(), std::numeric_limits<float>::quiet_NaN());
+  average_ranks(metric, w.order, metric_ranks);
+  if (n >= 1 && n <= valid) switch_over = metric[w.order[static_cast<std::size_t>(n - 1)]];
+}
+
+RankEntry rank_column(const std::string& name, const std::vector<double>& values, const RankContext& ctx,
+                      Objective objective, std::string* skipped) {
+  thread_local Scratch w;
+  RankEntry e;
+  e.column = name;
+  sort_rows(values, ctx.metric, ctx.mask, w.a, w.b, w.order);
+  const auto valid = static_cast<std::int64_t>(w.order.size());
+  const std::int64_t n = ctx.n;
+  if (valid < 2 || n < 1 || n >= valid) {
+    *skipped = fmt::format("{} valid rows: cannot include {}", valid, n);
+    return e;
+  }
+  const auto at = [&](std::int64_t k) { return values[w.order[static_cast<std::size_t>(k)]]; };
+  if (at(0) == at(valid - 1)) {
+    *skipped = "constant";
+    return e;
+  }
+  // The n-th smallest and the one after it (for <=), the n-th largest and the one
+  // before it (for >=).
+  const double le_in = at(n - 1), le_out = at(n);
+  const double ge_in = at(valid - n), ge_out = at(valid - n - 1);
+  const double t_le = le_in == le_out ? le_in : le_in + (le_out - le_in) / 2.0;
+  const double t_ge = ge_in == ge_out ? ge_in : ge_out + (ge_in - ge_out) / 2.0;
+
+  // The switch-over threshold of the rows valid here: the shared one when they are the
+  // metric's valid rows, else their own order statistic.
+  const bool shared = valid == ctx.valid;
+  double t_star = ctx.switch_over;
+  const std::vector<float>* mranks = &ctx.metric_ranks;
+  if (!shared) {
+    sort_rows(ctx.metric, values, ctx.mask, w.a, w.b, w.metric_order);
+    t_star = ctx.metric[w.metric_order[static_cast<std::size_t>(n - 1)]];
+    w.metric_ranks.assign(values.size(), std::numeric_limits<float>::quiet_NaN());
+    average_ranks(ctx.metric, w.metric_order, w.metric_ranks);
+    mranks = &w.metric_ranks;
+  }
+  // One pass: the included and acceptable counts of both directions at both thresholds.
+  std::int64_t bt = 0, bl = 0, in_le = 0, in_ge = 0, ok_le = 0, ok_ge = 0, okl_le = 0, okl_ge = 0;
+  const bool has_limit = !std::isnan(ctx.limit);
+  // In row order (sequential reads); the rows are those sort_rows kept.
+  const bool masked = !ctx.mask.empty();
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const double m = ctx.metric[i], v = values[i];
+    if (std::isnan(m) || std::isnan(v) || (masked && !ctx.mask[i])) continue;
+    const std::int64_t good = m <= t_star ? 1 : 0, good_l = m <= ctx.limit ? 1 : 0;
+    const std::int64_t le = v <= t_le ? 1 : 0, ge = v >= t_ge ? 1 : 0;
+    bt += good;
+    bl += good_l;
+    in_le += le;
+    in_ge += ge;
+    ok_le += le & good;
+    ok_ge += ge & good;
+    okl_le += le & good_l;
+    okl_ge += ge & good_l;
+  }
+  auto figures = [&](bool is_le, std::int64_t included, std::int64_t ok, std::int64_t ok_l, double t) {
+    Figures f;
+    f.counts.total = static_cast<std::int64_t>(values.size());
+    f.counts.valid = valid;
+    f.counts.invalid = f.counts.total - valid;
+    f.counts.included = included;
+    f.counts.excluded = valid - included;
+    if (included == 0 || included == valid) {
+      // A tie at the threshold took every row in: screen's own words for why.
+      Scorer sc(ctx.metric);
+      for (std::size_t i = 0; i < values.size(); ++i) sc.flags()[i] = 0;
+      for (const std::uint32_t i : w.order) {
+        const bool in = is_le ? values[i] <= t : values[i] >= t;
+        sc.flags()[i] = static_cast<std::uint8_t>(screen::kValid | (in ? screen::kIncluded : 0));
+      }
+      return sc.score(ctx.limit);
+    }
+    // At equal inclusion the switch-over threshold is the order statistic of rank
+    // #included among the valid rows (docs/screening.md): t_star when no tie moved it.
+    double so = t_star;
+    if (included != n) {
+      std::vector<double> m;
+      for (const std::uint32_t i : w.order) m.push_back(ctx.metric[i]);
+      std::nth_element(m.begin(), m.begin() + (included - 1), m.end());
+      so = m[static_cast<std::size_t>(included - 1)];
+      std::int64_t b = 0, o = 0;
+      for (const std::uint32_t i : w.order) {
+        const bool in = is_le ? values[i] <= t : values[i] >= t;
+        b += ctx.metric[i] <= so;
+        o += in && ctx.metric[i] <= so;
+      }
+      f.switch_over.defined = true;
+      f.switch_over.at = screen::at_from_counts(so, b, included, o);
+    } else {
+      f.switch_over.defined = true;
+      f.switch_over.at = screen::at_from_counts(so, bt, included, ok);
+    }
+    if (has_limit) f.limit = screen::at_from_counts(ctx.limit, bl, included, ok_l);
+    return f;
+  };
+  RankEntry le = e, ge = e;
+  le.direction = "<=";
+  le.threshold = t_le;
+  le.figures = figures(true, in_le, ok_le, okl_le, t_le);
+  ge.direction = ">=";
+  ge.threshold = t_ge;
+  ge.figures = figures(false, in_ge, ok_ge, okl_ge, t_ge);
+  RankEntry best = better(ge.objective(objective), le.objective(objective)) ? ge : le;
+  if (!shared) sort_rows(values, ctx.metric, ctx.mask, w.a, w.b, w.order);  // w.a: values' keys again
+  best.spearman = rank_correlation(values, w.order, w.a, *mranks);
+  return best;
+}
+
+RankResult rank(const screen::Dataset& data, const RankRequest& request) {
+  RankResult r;
+  r.dataset = data.path();
+  r.n_rows = data.num_rows();
+  r.target = request.target;
+  r.target.reference_flags.clear();  // not needed by the renderers
+  r.objective = request.objective;
+  const std::vector<std::string> names =
+      request.columns.empty() ? candidate_columns(data, request.target.metric, request.params) : request.columns;
+  std::vector<std::vector<double>> metric;
+  read_columns(data, {request.target.metric}, metric);
+  const RankContext ctx(metric[0], request.rows, request.target.n, request.target.limit);
+
+  struct Slot {
+    RankEntry entry;
+    std::string skipped;
+  };
+  std::vector<Slot> slots(names.size());
+  for (std::size_t g0 = 0; g0 < names.size(); g0 += kGroup) {
+    const std::vector<std::string> group(names.begin() + static_cast<std::ptrdiff_t>(g0),
+                                         names.begin() + static_cast<std::ptrdiff_t>(std::min(names.size(), g0 + kGroup)));
+    std::vector<std::vector<double>> cols;
+    read_columns(data, group, cols);
+    parallel_for(group.size(), request.threads, [&](std::size_t k) {
+      Slot& s = slots[g0 + k];
+      s.entry = rank_column(group[k], cols[k], ctx, request.objective, &s.skipped);
+    });
+  }
+  // Twins: a column equal row for row to an earlier one is listed under it. Candidates
+  // share their figures; both are read again to compare them.
+  std::vector<std::size_t> kept;  // slot indices of r.columns' entries
+  for (std::size_t i = 0; i < slots.size(); ++i) {
+    Slot& s = slots[i];
+    if (!s.skipped.empty()) {
+      r.skipped.push_back({names[i], s.skipped});
+      continue;
+    }
+    bool twin = false;
+    for (std::size_t k = 0; k < kept.size() && !twin; ++k) {
+      if (!same_figures(r.columns[k], s.entry)) continue;
+      std::vector<std::vector<double>> both;
+      read_columns(data, {names[kept[k]], names[i]}, both);
+      if (equal_rows(both[0], both[1])) {
+        r.columns[k].twins.push_back(names[i]);
+        twin = true;
+      }
+    }
+    if (twin) continue;
+    kept.push_back(i);
+    r.columns.push_back(std::move(s.entry));
+  }
+  std::stable_sort(r.columns.begin(), r.columns.end(), [&](const RankEntry& a, const RankEntry& b) {
+    return better(a.objective(r.objective), b.objective(r.objective));
+  });
+  return r;
+}
+
+namespace {
+
+nlohmann::ordered_json number(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
+nlohmann::ordered_json at_json(const std::optional<screen::AtThreshold>& a) {
+  if (!a) return {{"value", nullptr}, {"RPI", nullptr}};
+  return {{"value", number(a->threshold)}, {"RPI", number(a->rpi)}};
+}
+
+std::string fixed(double v, int digits) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : "-"; }
+
+}  // namespace
+
+std::string render_json(const RankResult& r, std::size_t top) {
+  nlohmann::ordered_json j;
+  j["dataset"] = r.dataset;
+  j["metric"] = r.target.metric;
+  j["n_rows"] = r.n_rows;
+  j["n_included"] = r.target.n;
+  j["inclusion"] = r.target.n_source;
+  j["limit"] = {{"value", number(r.target.limit)}, {"source", r.target.limit_source}};
+  j["objective"] = objective_name(r.objective);
+  auto& cols = j["columns"] = nlohmann::ordered_json::array();
+  for (std::size_t i = 0; i < r.columns.size() && i < top; ++i) {
+    const RankEntry& e = r.columns[i];
+    const auto& f = e.figures;
+    std::optional<screen::AtThreshold> so;
+    if (f.switch_over.defined) so = f.switch_over.at;
+    cols.push_back({{"column", e.column},
+                    {"twins", e.twins},
+                    {"direction", e.direction},
+                    {"threshold", number(e.threshold)},
+                    {"n_included", f.counts.included},
+                    {"switch_over", at_json(so)},
+                    {"limit", at_json(f.limit)},
+                    {"spearman", number(e.spearman)}});
+  }
+  auto& sk = j["skipped"] = nlohmann::ordered_json::array();
+  for (const auto& s : r.skipped) sk.push_back({{"column", s.column}, {"reason", s.reason}});
+  return j.dump(2) + "\n";
+}
+
+std::string render_text(const RankResult& r, std::size_t top) {
+  std::string out = fmt::format("rank: {} columns of {} by the {} RPI of the best single limit, at {} included ({})\n",
+                                r.columns.size(), r.dataset, objective_name(r.objective), r.target.n, r.target.n_source);
+  if (!std::isnan(r.target.limit))
+    out += fmt::format("limit threshold {:.6g} ({})\n", r.target.limit, r.target.limit_source);
+  out += fmt::format("\n{:>4}  {:<42} {:>9} {:>10} {:>8} {:>10} {:>8} {:>9}\n", "rank", "requirement", "included",
+                     "switch-over", "RPI", "limit", "RPI", "spearman");
+  for (std::size_t i = 0; i < r.columns.size() && i < top; ++i) {
+    const RankEntry& e = r.columns[i];
+    const auto& f = e.figures;
+    const std::string req = fmt::format("{} {} {:.6g}", e.column, e.direction, e.threshold);
+    out += fmt::format("{:>4}  {:<42} {:>9} {:>10} {:>8} {:>10} {:>8} {:>9}\n", i + 1, req, f.counts.included,
+                       f.switch_over.defined ? fmt::format("{:.6g}", f.switch_over.at.threshold) : "-",
+                       f.switch_over.defined ? fixed(f.switch_over.at.rpi, 4) : "-",
+                       f.limit ? fmt::format("{:.6g}", f.limit->threshold) : "-",
+                       f.limit ? fixed(f.limit->rpi, 4) : "-", fixed(e.spearman, 3));
+    if (!e.twins.empty()) {
+      std::string t;
+      for (const auto& n : e.twins) t += (t.empty() ? "" : ", ") + n;
+      out += fmt::format("      (equal row for row: {})\n", t);
+    }
+  }
+  if (r.columns.size() > top) out += fmt::format("  ... {} more (--top K)\n", r.columns.size() - top);
+  if (!r.skipped.empty()) {
+    std::size_t constant = 0;
+    for (const auto& s : r.skipped) constant += s.reason == "constant" ? 1 : 0;
+    out += fmt::format("skipped: {} constant column(s), {} other(s)\n", constant, r.skipped.size() - constant);
+  }
+  return out;
+}
+
+}  // namespace mountscreen::discover

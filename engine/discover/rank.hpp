@@ -1,0 +1,92 @@
+// `screen rank DATA`: for every candidate column c, the best single requirement
+// `c <= t` or `c >= t` at the target inclusion n (docs/discovery.md).
+//
+// `c <= t` with n included keeps the n smallest values of c, so t is the midpoint
+// between the n-th and (n+1)-th smallest (a tie there includes them all, and the
+// figures say so); `c >= t` keeps the n largest. Each direction's included set is
+// measured with screen's own metrics (screen::switchover, screen::at_threshold), so
+// the figures are exactly what `screen` prints for the rule `require c <= t`. At
+// equal inclusion the switch-over threshold is the metric's n-th smallest value
+// whatever the rule, so the ranking compares rules on one threshold.
+// Spearman's rho: Pearson's correlation of the average ranks of c and the metric.
+// Cost per column: a radix sort of the valid rows (thresholds and ranks from it) and
+// one counting pass.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/discover/table.hpp"
+
+namespace mountscreen::discover {
+
+enum class Objective { switch_over, limit };
+
+struct RankEntry {
+  std::string column;
+  std::vector<std::string> twins;  // columns equal to this one row for row
+  std::string direction;           // "<=" or ">="
+  double threshold = 0.0;
+  Figures figures;                 // of `column direction threshold`
+  double spearman = 0.0;           // NaN when undefined
+  [[nodiscard]] double objective(Objective o) const;
+};
+
+struct Skipped {
+  std::string column, reason;
+};
+
+struct RankRequest {
+  Target target;
+  bool params = false;  // also the varied mount parameters
+  Objective objective = Objective::switch_over;
+  int threads = 0;
+  RowMask rows;  // the rows to count (empty: all); n applies to them
+  // Restrict to these columns (empty: every candidate column).
+  std::vector<std::string> columns;
+};
+
+struct RankResult {
+  std::string dataset;
+  std::int64_t n_rows = 0;
+  Target target;
+  Objective objective = Objective::switch_over;
+  std::vector<RankEntry> columns;  // best first
+  std::vector<Skipped> skipped;
+};
+
+// Reads the columns in groups (memory: the metric, the ids and 16 columns at a time).
+RankResult rank(const screen::Dataset& data, const RankRequest& request);
+
+// What every column of one ranking shares: the metric per row, the rows counted, the
+// inclusion n and the limit; the metric's average ranks and its switch-over threshold
+// over its valid rows, computed once.
+struct RankContext {
+  RankContext(const std::vector<double>& metric, RowMask mask, std::int64_t n, double limit);
+  const std::vector<double>& metric;  // not owned; outlives this
+  RowMask mask;
+  std::int64_t n = 0;
+  double limit = 0.0;
+  std::int64_t valid = 0;             // rows with a metric (in the mask)
+  double switch_over = 0.0;           // the metric's n-th smallest over them
+  std::vector<float> metric_ranks;    // per row (NaN where invalid); exact up to 2^23 rows
+};
+
+// One column's entry, from its values per row. Empty `skipped` unless skipped (a
+// constant column, too few valid rows). The figures are counted in one pass over the
+// valid rows with screen::at_from_counts (a tie at a threshold that takes every row in
+// is measured with screen::switchover itself).
+RankEntry rank_column(const std::string& name, const std::vector<double>& values, const RankContext& ctx,
+                      Objective objective, std::string* skipped);
+
+// Spearman's rank correlation over the rows where both are non-NaN and mask holds.
+double spearman(const std::vector<double>& a, const std::vector<double>& b, const RowMask& mask);
+
+std::string render_text(const RankResult& r, std::size_t top);
+std::string render_json(const RankResult& r, std::size_t top);
+
+// Shared with suggest's renderers.
+std::string objective_name(Objective o);
+
+}  // namespace mountscreen::discover
