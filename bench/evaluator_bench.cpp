@@ -175,8 +175,8 @@ void BM_MetricBinGather(benchmark::State& state) {
   };
   const std::vector<screen::KeyRange> ranges = {{key_at(0.47), key_at(0.53)},
                                                 {key_at(0.92), key_at(0.98)}};
-  const std::vector<screen::SlotSpan> spans =
-      screen::slot_spans(screen::bins_reached(scale, ranges));
+  const std::vector<screen::CellSpan> spans =
+      screen::cell_spans(screen::bins_reached(scale, ranges));
   screen::MetricBinCounter counter(scale);
   screen::MetricBins bins;
   screen::GatheredRows gathered;
@@ -187,7 +187,7 @@ void BM_MetricBinGather(benchmark::State& state) {
     counter.flush_into(bins);
     n_gathered = gathered.values.size();
     gathered.values.clear();
-    gathered.slots.clear();
+    gathered.cells.clear();
     state.ResumeTiming();
   }
   state.counters["gathered"] = static_cast<double>(n_gathered);

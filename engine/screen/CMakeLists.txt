@@ -1,4 +1,5 @@
-add_library(mountscreen_screen dataset.cpp evaluation.cpp metric_bins.cpp metrics.cpp screening.cpp tune.cpp)
+add_library(mountscreen_screen dataset.cpp evaluation.cpp metric_bins.cpp metrics.cpp scan_pipeline.cpp
+  screening.cpp tune.cpp)
 target_include_directories(mountscreen_screen PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mountscreen_screen
   PUBLIC mountscreen_exec mountscreen_expr mountscreen_io

@@ -1,13 +1,11 @@
 // Applying rule sets to every row of a dataset, in one pass over the data: the
 // columns all rule sets need are read once per batch (projection: nothing else is
-// read), each rule set's compiled program runs over the batch. One pool of threads
-// decodes the column chunks in file order and evaluates the decoded batches in pieces
-// of rows, with no barrier between batches; at most threads + 1 batches of the
-// projected columns are held at once. Each piece writes its own slice of the per-row
-// outputs and the per-requirement counts are integer sums, so the result is the same
-// for any thread count; of several damaged chunks, the first in file order is reported. A
-// requirement that a batch's column statistics decide (always or never holds, no NaN possible) is
-// not evaluated there, and a column that only such requirements read is not even read.
+// read), each rule set's compiled program runs over the batch. evaluate() runs a
+// ScanPipeline (scan_pipeline.hpp: its stages, threads, memory bound and error rule);
+// the results are the same for any thread count, and of several damaged chunks the
+// first in file order is reported. A requirement that a batch's column statistics
+// decide (always or never holds, no NaN possible) is not evaluated there, and a column
+// that only such requirements read is not even read.
 #pragma once
 
 #include <cstdint>

@@ -39,60 +39,60 @@ KeyRange BinScale::keys_of(std::size_t b) const {
 }
 
 std::vector<std::uint8_t> bins_reached(const BinScale& scale, const std::vector<KeyRange>& ranges) {
-  std::vector<std::uint8_t> taken(kMetricBins + 1, 0);
+  std::vector<std::uint8_t> reached(kMetricBins + 1, 0);
   for (const KeyRange& r : ranges) {
     if (r.lo > r.hi) continue;
     const std::size_t last = scale.bin_of_key(r.hi);
-    for (std::size_t b = scale.bin_of_key(r.lo); b <= last; ++b) taken[b] = 1;
+    for (std::size_t b = scale.bin_of_key(r.lo); b <= last; ++b) reached[b] = 1;
   }
-  return taken;
+  return reached;
 }
 
 namespace {
 
-// Per row of a block, 1 when its slot lies in `spans`: branch-free, vectorised.
-MS_VECTOR_CLONES void hits_of(const std::uint32_t* slot, std::size_t m,
-                              std::span<const SlotSpan> spans, std::uint8_t* hit) {
+// Per row of a block, 1 when its cell lies in `spans`: branch-free, vectorised.
+MS_VECTOR_CLONES void hits_of(const std::uint32_t* cell, std::size_t m,
+                              std::span<const CellSpan> spans, std::uint8_t* hit) {
   for (std::size_t i = 0; i < m; ++i) hit[i] = 0;
-  for (const SlotSpan& s : spans) {
+  for (const CellSpan& s : spans) {
     const std::uint32_t lo = s.lo, size = s.size;
-    for (std::size_t i = 0; i < m; ++i) hit[i] |= slot[i] - lo < size ? 1 : 0;
+    for (std::size_t i = 0; i < m; ++i) hit[i] |= cell[i] - lo < size ? 1 : 0;
   }
 }
 
-// The rows of one block (their slots from bin_slots) that lie in `spans`. About one row
+// The rows of one block (their cells from bin_cells) that lie in `spans`. About one row
 // in twenty does (the bins near a threshold), scattered: a branch per row or per eight
 // rows mispredicted often enough to make this twice the cost of the counting, so every
 // row is copied and only the hits advance the output (no branch); a block without a
 // hit is skipped whole.
-void gather_block(const std::uint32_t* slot, const double* metric, std::size_t m,
-                  std::span<const SlotSpan> spans, GatheredRows& out) {
+void gather_block(const std::uint32_t* cell, const double* metric, std::size_t m,
+                  std::span<const CellSpan> spans, GatheredRows& out) {
   if (spans.empty()) return;
-  std::uint8_t hit[kSlotBlock];
-  hits_of(slot, m, spans, hit);
+  std::uint8_t hit[kCellBlock];
+  hits_of(cell, m, spans, hit);
   std::uint8_t any = 0;
   for (std::size_t i = 0; i < m; ++i) any |= hit[i];
   if (any == 0) return;
-  double values[kSlotBlock];
-  std::uint32_t slots[kSlotBlock];
+  double values[kCellBlock];
+  std::uint32_t cells[kCellBlock];
   std::size_t n = 0;
   for (std::size_t i = 0; i < m; ++i) {
     values[n] = metric[i];
-    slots[n] = slot[i];
+    cells[n] = cell[i];
     n += hit[i];
   }
   out.values.insert(out.values.end(), values, values + n);
-  out.slots.insert(out.slots.end(), slots, slots + n);
+  out.cells.insert(out.cells.end(), cells, cells + n);
 }
 
 }  // namespace
 
-std::vector<SlotSpan> slot_spans(const std::vector<std::uint8_t>& taken) {
-  std::vector<SlotSpan> spans;
-  for (std::size_t b = 0; b < std::min(taken.size(), kMetricBins); ++b) {
-    if (taken[b] == 0) continue;
+std::vector<CellSpan> cell_spans(const std::vector<std::uint8_t>& chosen) {
+  std::vector<CellSpan> spans;
+  for (std::size_t b = 0; b < std::min(chosen.size(), kMetricBins); ++b) {
+    if (chosen[b] == 0) continue;
     std::size_t e = b;
-    while (e + 1 < std::min(taken.size(), kMetricBins) && taken[e + 1] != 0) ++e;
+    while (e + 1 < std::min(chosen.size(), kMetricBins) && chosen[e + 1] != 0) ++e;
     spans.push_back(
         {static_cast<std::uint32_t>(2 * b), static_cast<std::uint32_t>(2 * (e - b + 1))});
     b = e;
@@ -100,36 +100,36 @@ std::vector<SlotSpan> slot_spans(const std::vector<std::uint8_t>& taken) {
   return spans;
 }
 
-MS_VECTOR_CLONES void bin_slots(const BinScale& scale, const double* x, const std::uint8_t* f,
-                                std::size_t n, std::uint32_t* slot) {
+MS_VECTOR_CLONES void bin_cells(const BinScale& scale, const double* x, const std::uint8_t* f,
+                                std::size_t n, std::uint32_t* cell) {
   const BinScale s = scale;  // in registers: the stores below cannot change it
   for (std::size_t i = 0; i < n; ++i) {
     // Arithmetic, not a branch: validity is as random as the data.
     const std::uint32_t valid = f[i] & kValid;
     const auto b = static_cast<std::uint32_t>(2 * s.bin(x[i])) + ((f[i] & kIncluded) >> 1);
-    slot[i] = valid * b + (1 - valid) * kInvalidSlot;
+    cell[i] = valid * b + (1 - valid) * kInvalidCell;
   }
 }
 
 void MetricBinCounter::add(const double* metric, const std::uint8_t* flags, std::size_t n,
-                           std::span<const SlotSpan> spans, GatheredRows* out) {
+                           std::span<const CellSpan> spans, GatheredRows* out) {
   std::uint32_t* c = counts_.data();
-  std::uint32_t slot[kSlotBlock];
-  for (std::size_t start = 0; start < n; start += kSlotBlock) {
-    const std::size_t m = std::min(kSlotBlock, n - start);
-    bin_slots(scale_, metric + start, flags + start, m, slot);
-    for (std::size_t i = 0; i < m; ++i) ++c[slot[i]];
-    if (out != nullptr) gather_block(slot, metric + start, m, spans, *out);
+  std::uint32_t cell[kCellBlock];
+  for (std::size_t start = 0; start < n; start += kCellBlock) {
+    const std::size_t m = std::min(kCellBlock, n - start);
+    bin_cells(scale_, metric + start, flags + start, m, cell);
+    for (std::size_t i = 0; i < m; ++i) ++c[cell[i]];
+    if (out != nullptr) gather_block(cell, metric + start, m, spans, *out);
   }
 }
 
 void gather_rows(const BinScale& scale, const double* metric, const std::uint8_t* flags,
-                 std::size_t n, std::span<const SlotSpan> spans, GatheredRows& out) {
-  std::uint32_t slot[kSlotBlock];
-  for (std::size_t start = 0; start < n; start += kSlotBlock) {
-    const std::size_t m = std::min(kSlotBlock, n - start);
-    bin_slots(scale, metric + start, flags + start, m, slot);
-    gather_block(slot, metric + start, m, spans, out);
+                 std::size_t n, std::span<const CellSpan> spans, GatheredRows& out) {
+  std::uint32_t cell[kCellBlock];
+  for (std::size_t start = 0; start < n; start += kCellBlock) {
+    const std::size_t m = std::min(kCellBlock, n - start);
+    bin_cells(scale, metric + start, flags + start, m, cell);
+    gather_block(cell, metric + start, m, spans, out);
   }
 }
 

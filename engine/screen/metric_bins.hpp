@@ -65,48 +65,52 @@ struct MetricBins {
   [[nodiscard]] bool built() const { return !included.empty(); }
 };
 
-// Rows of chosen bins, as one thread gathered them: each row's value and slot
-// (2 * bin + included).
+// A row's counter cell: 2 * bin + included for a valid row, kInvalidCell for another
+// (MetricBinCounter counts per cell; a gathered row carries its cell).
+//
+// Rows of chosen bins, as one thread gathered them: each row's value and cell.
 struct GatheredRows {
   std::vector<double> values;
-  std::vector<std::uint32_t> slots;
+  std::vector<std::uint32_t> cells;
 };
 
 // The valid rows of chosen bins, kept by a scan that keeps no per-row metric (see
 // EvaluateOptions::keep_rows), in the parts its threads gathered (not merged: the
 // order inside a bin changes no result, and a merged copy would be fresh memory).
 struct GatheredBins {
-  std::vector<std::uint8_t> taken;  // per bin (kMetricBins): 1 when its rows are all here
+  // Per bin (kMetricBins, + 1 for the invalid cell): 1 when every valid row of the bin
+  // is in `parts`.
+  std::vector<std::uint8_t> complete;
   std::vector<GatheredRows> parts;
 
-  [[nodiscard]] bool has(std::size_t bin) const { return !taken.empty() && taken[bin] != 0; }
+  [[nodiscard]] bool has(std::size_t bin) const { return !complete.empty() && complete[bin] != 0; }
 };
 
 // Per bin, whether any of `ranges` (read in `scale`) reaches it; kMetricBins + 1 entries,
-// the last (the invalid rows' slot, see bin_slots) always 0.
+// the last (the invalid cell's, see bin_cells) always 0.
 std::vector<std::uint8_t> bins_reached(const BinScale& scale, const std::vector<KeyRange>& ranges);
 
-// Per row: 2 * bin + included for a valid row, kInvalidSlot for another; rows a block
-// (at most kSlotBlock) at a time, vectorised.
-inline constexpr std::uint32_t kInvalidSlot = 2 * kMetricBins;
-inline constexpr std::size_t kSlotBlock = 256;
-void bin_slots(const BinScale& scale, const double* metric, const std::uint8_t* flags,
-               std::size_t n, std::uint32_t* slot);
+// Per row its cell (2 * bin + included for a valid row, kInvalidCell for another); rows
+// a block (at most kCellBlock) at a time, vectorised.
+inline constexpr std::uint32_t kInvalidCell = 2 * kMetricBins;
+inline constexpr std::size_t kCellBlock = 256;
+void bin_cells(const BinScale& scale, const double* metric, const std::uint8_t* flags,
+               std::size_t n, std::uint32_t* cell);
 
-// A run of taken bins as the slots of their rows: slot s is in it when s - lo < size
-// (unsigned; the invalid rows' slot never is).
-struct SlotSpan {
+// A run of chosen bins as the cells of their rows: cell c is in it when c - lo < size
+// (unsigned; the invalid cell never is).
+struct CellSpan {
   std::uint32_t lo = 0, size = 0;
 };
-// The maximal runs of bins `taken` (bins_reached) marks.
-std::vector<SlotSpan> slot_spans(const std::vector<std::uint8_t>& taken);
+// The maximal runs of the bins `chosen` (bins_reached) marks.
+std::vector<CellSpan> cell_spans(const std::vector<std::uint8_t>& chosen);
 
 // Appends to `out` the valid rows of `n` whose bins lie in `spans`.
 void gather_rows(const BinScale& scale, const double* metric, const std::uint8_t* flags,
-                 std::size_t n, std::span<const SlotSpan> spans, GatheredRows& out);
+                 std::size_t n, std::span<const CellSpan> spans, GatheredRows& out);
 
-// A worker's counts while it evaluates: 32-bit, interleaved [2 * bin + included], one
-// more slot for the invalid rows (so the loop has no branch); added into MetricBins
+// A worker's counts while it evaluates: 32-bit, per cell (interleaved [2 * bin +
+// included], one more cell for the invalid rows, so the loop has no branch); added into MetricBins
 // after each read.
 class MetricBinCounter {
  public:
@@ -114,7 +118,7 @@ class MetricBinCounter {
   // `metric` per row (any value where the row is invalid), `flags` kValid | kIncluded.
   // With `spans`, the valid rows of their bins are also appended to `out`.
   void add(const double* metric, const std::uint8_t* flags, std::size_t n,
-           std::span<const SlotSpan> spans = {}, GatheredRows* out = nullptr);
+           std::span<const CellSpan> spans = {}, GatheredRows* out = nullptr);
   [[nodiscard]] const BinScale& scale() const { return scale_; }
   // Adds the counts into `out` (sized on first use) and clears them.
   void flush_into(MetricBins& out);

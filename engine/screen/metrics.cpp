@@ -277,7 +277,7 @@ BinnedMetric::BinnedMetric(const RuleSetRows& rows, exec::Executor* executor, Re
       bins_(rows.bins),
       executor_(executor),
       regather_(std::move(regather)),
-      slot_(kMetricBins, -1) {
+      open_index_(kMetricBins, -1) {
   if (!bins_.built())
     throw std::logic_error("BinnedMetric: the rows were evaluated without metric bins");
   counts_ = binned_counts(bins_);
@@ -330,7 +330,7 @@ void BinnedMetric::open(std::size_t bin) {
   wanted_.push_back(bin);
   std::vector<std::size_t> todo;
   for (const std::size_t b : wanted_) {
-    if (slot_[b] < 0 && std::find(todo.begin(), todo.end(), b) == todo.end()) todo.push_back(b);
+    if (open_index_[b] < 0 && std::find(todo.begin(), todo.end(), b) == todo.end()) todo.push_back(b);
   }
   wanted_.clear();
   // An empty bin opens without a pass.
@@ -339,19 +339,19 @@ void BinnedMetric::open(std::size_t bin) {
     if (count_in(b, kValid) != 0) {
       todo[kept++] = b;
     } else {
-      slot_[b] = static_cast<std::int32_t>(opened_.size());
-      opened_.emplace_back();
+      open_index_[b] = static_cast<std::int32_t>(open_bins_.size());
+      open_bins_.emplace_back();
     }
   }
   todo.resize(kept);
   if (todo.empty()) return;
-  std::vector<std::uint8_t> take(kMetricBins + 1, 0);  // + 1: the invalid rows' slot
+  std::vector<std::uint8_t> opening(kMetricBins + 1, 0);  // + 1: the invalid cell
   for (std::size_t i = 0; i < todo.size(); ++i) {
-    take[todo[i]] = 1;
-    slot_[todo[i]] = static_cast<std::int32_t>(opened_.size() + i);
+    opening[todo[i]] = 1;
+    open_index_[todo[i]] = static_cast<std::int32_t>(open_bins_.size() + i);
   }
-  opened_.resize(opened_.size() + todo.size());
-  if (!rows_.gathered.taken.empty()) {
+  open_bins_.resize(open_bins_.size() + todo.size());
+  if (!rows_.gathered.complete.empty()) {
     // Rows not kept: the bins come from the rows the scan gathered; those it did not
     // gather are read again, all in one more pass.
     std::vector<std::size_t> missed;
@@ -375,12 +375,12 @@ void BinnedMetric::open(std::size_t bin) {
     for (const GatheredBins* source : {&rows_.gathered, static_cast<const GatheredBins*>(&again)}) {
       for (const GatheredRows& g : source->parts) {
         for (std::size_t i = 0; i < g.values.size(); ++i) {
-          const std::size_t b = g.slots[i] >> 1;
-          // A bin the scan gathered is taken from the scan's rows only.
-          if (take[b] == 0 || (source == &again && rows_.gathered.has(b))) continue;
-          Opened& o = opened_[static_cast<std::size_t>(slot_[b])];
+          const std::size_t b = g.cells[i] >> 1;
+          // A bin the scan gathered comes from the scan's rows only.
+          if (opening[b] == 0 || (source == &again && rows_.gathered.has(b))) continue;
+          BinRows& o = open_bins_[static_cast<std::size_t>(open_index_[b])];
           o.values.push_back(g.values[i]);
-          o.included.push_back(static_cast<std::uint8_t>(g.slots[i] & 1U));
+          o.included.push_back(static_cast<std::uint8_t>(g.cells[i] & 1U));
         }
       }
     }
@@ -392,27 +392,27 @@ void BinnedMetric::open(std::size_t bin) {
   const std::size_t parts =
       std::clamp<std::size_t>(executor_ != nullptr ? static_cast<std::size_t>(executor_->threads()) : 1, 1,
                               std::max<std::size_t>(1, n / (std::size_t{1} << 16)));
-  std::vector<std::vector<Opened>> found(parts, std::vector<Opened>(todo.size()));
-  const std::size_t first_slot = opened_.size() - todo.size();
+  std::vector<std::vector<BinRows>> found(parts, std::vector<BinRows>(todo.size()));
+  const std::size_t first_new = open_bins_.size() - todo.size();
   const auto gather = [&, scale = bins_.scale](std::size_t part) {
     const std::size_t begin = n * part / parts, end = n * (part + 1) / parts;
     const double* m = rows_.metric.data();
     const std::uint8_t* f = rows_.flags.data();
-    const std::uint8_t* wanted = take.data();
-    std::vector<Opened>& out = found[part];
+    const std::uint8_t* wanted = opening.data();
+    std::vector<BinRows>& out = found[part];
     // Which rows fall in a wanted bin, a block at a time with no branch (the scale in
     // registers), then the few that do are appended.
-    std::uint32_t slot[kSlotBlock];
-    for (std::size_t start = begin; start < end; start += kSlotBlock) {
-      const std::size_t len = std::min(kSlotBlock, end - start);
-      bin_slots(scale, m + start, f + start, len, slot);
+    std::uint32_t cell[kCellBlock];
+    for (std::size_t start = begin; start < end; start += kCellBlock) {
+      const std::size_t len = std::min(kCellBlock, end - start);
+      bin_cells(scale, m + start, f + start, len, cell);
       std::uint32_t any = 0;
-      for (std::size_t i = 0; i < len; ++i) any |= wanted[slot[i] >> 1];
+      for (std::size_t i = 0; i < len; ++i) any |= wanted[cell[i] >> 1];
       if (any == 0) continue;
       for (std::size_t i = 0; i < len; ++i) {
-        if (wanted[slot[i] >> 1] == 0) continue;
+        if (wanted[cell[i] >> 1] == 0) continue;
         const std::size_t r = start + i;
-        Opened& o = out[static_cast<std::size_t>(slot_[slot[i] >> 1]) - first_slot];
+        BinRows& o = out[static_cast<std::size_t>(open_index_[cell[i] >> 1]) - first_new];
         o.values.push_back(m[r]);
         o.included.push_back(static_cast<std::uint8_t>((f[r] & kIncluded) >> 1));
       }
@@ -424,7 +424,7 @@ void BinnedMetric::open(std::size_t bin) {
     for (std::size_t part = 0; part < parts; ++part) gather(part);
   }
   for (std::size_t i = 0; i < todo.size(); ++i) {
-    Opened& o = opened_[first_slot + i];
+    BinRows& o = open_bins_[first_new + i];
     for (const auto& part : found) {
       o.values.insert(o.values.end(), part[i].values.begin(), part[i].values.end());
       o.included.insert(o.included.end(), part[i].included.begin(), part[i].included.end());
@@ -437,7 +437,7 @@ std::pair<double, double> BinnedMetric::select(std::uint8_t need, std::size_t k)
   want_rank(r, need);
   open(r.bin);
   const auto values_of = [&](std::size_t b) {
-    const Opened& o = opened(b);
+    const BinRows& o = rows_of(b);
     if ((need & kIncluded) == 0) return o.values;
     std::vector<double> v;
     for (std::size_t i = 0; i < o.values.size(); ++i) {
@@ -464,7 +464,7 @@ AtThreshold BinnedMetric::at(double t) {
     bt += bins_.included[c] + bins_.excluded[c];
     included_ok += bins_.included[c];
   }
-  const Opened& o = opened(b);
+  const BinRows& o = rows_of(b);
   for (std::size_t i = 0; i < o.values.size(); ++i) {
     const std::int64_t ok = o.values[i] <= t ? 1 : 0;
     bt += ok;

@@ -111,7 +111,8 @@ class BinnedMetric {
   void want_switchover();
 
  private:
-  struct Opened {
+  // The valid rows of one opened bin.
+  struct BinRows {
     std::vector<double> values;
     std::vector<std::uint8_t> included;  // per value: 1 when its row is included
   };
@@ -124,8 +125,8 @@ class BinnedMetric {
   [[nodiscard]] Rank locate(std::uint8_t need, std::size_t k) const;
   void want_rank(const Rank& r, std::uint8_t need);
   void open(std::size_t bin);  // opens `bin` and every wanted bin in one pass
-  const Opened& opened(std::size_t bin) const {
-    return opened_[static_cast<std::size_t>(slot_[bin])];
+  const BinRows& rows_of(std::size_t bin) const {
+    return open_bins_[static_cast<std::size_t>(open_index_[bin])];
   }
 
   const RuleSetRows& rows_;
@@ -135,8 +136,8 @@ class BinnedMetric {
   int regathers_ = 0;
   Counts counts_;
   std::vector<std::size_t> wanted_;
-  std::vector<std::int32_t> slot_;  // per bin: its index in opened_, or -1
-  std::vector<Opened> opened_;
+  std::vector<std::int32_t> open_index_;  // per bin: its index in open_bins_, or -1 (not open)
+  std::vector<BinRows> open_bins_;
 };
 
 }  // namespace mountscreen::screen

@@ -51,6 +51,7 @@ mountscreen_add_test(evaluation_test SOURCES screen/evaluation_test.cpp LIBS mou
 mountscreen_add_test(metrics_test SOURCES screen/metrics_test.cpp LIBS mountscreen_screen)
 mountscreen_add_test(screening_test SOURCES screen/screening_test.cpp LIBS mountscreen_screen mountscreen_test_support)
 mountscreen_add_test(metric_bins_test SOURCES screen/metric_bins_test.cpp LIBS mountscreen_screen)
+mountscreen_add_test(scan_pipeline_test SOURCES screen/scan_pipeline_test.cpp LIBS mountscreen_screen mountscreen_test_support)
 mountscreen_add_test(screen_command_test SOURCES cli/screen_command_test.cpp
   LIBS mountscreen_io mountscreen_test_support nlohmann_json::nlohmann_json LABELS cli RUNS_SCREEN)
 mountscreen_add_test(golden_rules_test SOURCES screen/golden_rules_test.cpp LIBS mountscreen_screen mountscreen_test_support)

@@ -8,9 +8,6 @@
 #include <fstream>
 #include <random>
 
-#include "engine/diag/diagnostic.hpp"
-#include "engine/io/parquet/metadata.hpp"
-#include "engine/io/parquet/thrift.hpp"
 #include "engine/io/parquet/writer.hpp"
 #include "engine/screen/metrics.hpp"
 #include "engine/screen/screening.hpp"
@@ -193,8 +190,8 @@ bool same_bins(const MetricBins& a, const MetricBins& b) {
 
 TEST(Evaluation, ResultsDoNotDependOnThreadsWhateverTheBinScale) {
   // The scan hands out column chunks in file order and pieces of decoded batches to
-  // whichever thread is free, through a few batch slots: more threads than batches,
-  // as many as slots, or one must give the same rows, counts and bins. VDV has NaNs
+  // whichever thread is free, through a few batch buffers: more threads than batches,
+  // as many as buffers, or one must give the same rows, counts and bins. VDV has NaNs
   // in group 5, so its chunk there has no min/max: its bin scale comes from the
   // first batch read (the batches decoded before it wait); z has statistics
   // everywhere, so its scale comes from the file.
@@ -292,19 +289,19 @@ TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
       EXPECT_EQ(got[r].fails, want[r].fails) << where;
       EXPECT_EQ(got[r].alone, want[r].alone) << where;
       EXPECT_TRUE(same_bins(got[r].bins, want[r].bins)) << where;
-      const std::vector<std::uint8_t> taken = bins_reached(want[r].bins.scale, chosen[r]);
-      EXPECT_EQ(got[r].gathered.taken, taken) << where;
+      const std::vector<std::uint8_t> reached = bins_reached(want[r].bins.scale, chosen[r]);
+      EXPECT_EQ(got[r].gathered.complete, reached) << where;
       std::vector<std::pair<double, std::uint32_t>> expect, have;
       for (std::size_t i = 0; i < want[r].n_rows; ++i) {
         if ((want[r].flags[i] & kValid) == 0) continue;
         const std::size_t b = want[r].bins.scale.bin(want[r].metric[i]);
-        if (taken[b] == 0) continue;
+        if (reached[b] == 0) continue;
         expect.emplace_back(want[r].metric[i], static_cast<std::uint32_t>(
                                                    2 * b + ((want[r].flags[i] & kIncluded) >> 1)));
       }
       for (const GatheredRows& part : got[r].gathered.parts) {
         for (std::size_t i = 0; i < part.values.size(); ++i)
-          have.emplace_back(part.values[i], part.slots[i]);
+          have.emplace_back(part.values[i], part.cells[i]);
       }
       std::sort(expect.begin(), expect.end());
       std::sort(have.begin(), have.end());
@@ -326,60 +323,6 @@ TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
   EvaluateOptions no_chooser = kept;
   no_chooser.keep_rows = false;
   EXPECT_THROW(evaluate({&by_vdv}, data, no_chooser), std::logic_error);
-  std::filesystem::remove_all(dir);
-}
-
-// [first, last) bytes of column `column`'s chunk in row group `group` of a file image.
-std::pair<std::int64_t, std::int64_t> chunk_bytes(const std::string& bytes, std::size_t group,
-                                                  std::size_t column) {
-  std::uint32_t footer_len;
-  std::memcpy(&footer_len, bytes.data() + bytes.size() - 8, 4);
-  const auto* footer =
-      reinterpret_cast<const std::uint8_t*>(bytes.data() + bytes.size() - 8 - footer_len);
-  io::parquet::CompactReader r(std::span<const std::uint8_t>(footer, footer_len), "x", 0, "footer");
-  const io::parquet::FileMetaData m = io::parquet::read_file_metadata(r);
-  const io::parquet::ColumnMetaData& cm = *m.row_groups[group].columns[column].meta_data;
-  const std::int64_t start = cm.dictionary_page_offset.value_or(cm.data_page_offset);
-  return {start, start + cm.total_compressed_size};
-}
-
-TEST(Evaluation, TheFirstDamagedChunkInFileOrderDecidesTheError) {
-  // Two damaged chunks, x in group 2 and y in group 6: whichever thread meets which
-  // first, the error is about the earlier one.
-  const auto dir = fixtures::temp_dir("eval-damaged");
-  const std::string good = write_sorted_groups(dir.string());
-  std::string bytes = fixtures::read_file(good);
-  const auto first = chunk_bytes(bytes, 2, 1), second = chunk_bytes(bytes, 6, 2);
-  for (const auto& [lo, hi] : {first, second}) {
-    // Past the page header (a damaged header would be a different error): the
-    // compressed body.
-    const std::int64_t from = lo + (hi - lo) / 4;
-    std::memset(bytes.data() + from, 0xAB, static_cast<std::size_t>(hi - from));
-  }
-  const std::string bad = write_text(dir.string(), "damaged.parquet", bytes);
-  const Dataset data = Dataset::open(bad);
-  const expr::RuleSet rules = load_rules(
-      write_text(dir.string(), "r.req", "require a: x <= 35\nrequire b: y < 0.7\n"), data);
-  for (const int threads : {1, 2, 3, 8}) {
-    EvaluateOptions o;
-    exec::Executor o_executor(threads);
-    o.executor = &o_executor;
-    o.use_statistics = false;  // read every chunk
-    try {
-      (void)evaluate({&rules}, data, o);
-      ADD_FAILURE() << "no error with " << threads << " threads";
-    } catch (const InputError& e) {
-      ASSERT_FALSE(e.diagnostics().empty());
-      const Diagnostic& d = e.diagnostics().items().front();
-      EXPECT_EQ(d.span.file, bad);
-      ASSERT_TRUE(d.span.byte_offset.has_value()) << threads << " threads";
-      const auto at = static_cast<std::int64_t>(*d.span.byte_offset);
-      EXPECT_TRUE(at >= first.first && at < first.second)
-          << threads << " threads: byte " << at << ", not in the chunk at [" << first.first << ", "
-          << first.second << ")";
-      EXPECT_NE(d.message.find("'x'"), std::string::npos) << d.message;
-    }
-  }
   std::filesystem::remove_all(dir);
 }
 

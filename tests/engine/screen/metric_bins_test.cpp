@@ -109,17 +109,17 @@ TEST(BinScale, KeysOfABinAreExactlyTheKeysThatBinHolds) {
 TEST(GatherRows, KeepsTheValidRowsOfTheReachedBinsAndNothingElse) {
   const BinScale s = BinScale::covering(0.0, 100.0);
   // Bins reached by [2, 3] and by the single key of 50; the invalid rows' slot never.
-  const std::vector<std::uint8_t> taken =
+  const std::vector<std::uint8_t> reached =
       bins_reached(s, {{order_key(2.0), order_key(3.0)}, {order_key(50.0), order_key(50.0)}});
-  ASSERT_EQ(taken.size(), kMetricBins + 1);
-  EXPECT_EQ(taken[kMetricBins], 0);
-  EXPECT_EQ(taken[s.bin(2.0)], 1);
-  EXPECT_EQ(taken[s.bin(2.5)], 1);
-  EXPECT_EQ(taken[s.bin(3.0)], 1);
-  EXPECT_EQ(taken[s.bin(50.0)], 1);
-  EXPECT_EQ(taken[s.bin(1.0)], 0);
+  ASSERT_EQ(reached.size(), kMetricBins + 1);
+  EXPECT_EQ(reached[kMetricBins], 0);
+  EXPECT_EQ(reached[s.bin(2.0)], 1);
+  EXPECT_EQ(reached[s.bin(2.5)], 1);
+  EXPECT_EQ(reached[s.bin(3.0)], 1);
+  EXPECT_EQ(reached[s.bin(50.0)], 1);
+  EXPECT_EQ(reached[s.bin(1.0)], 0);
   ASSERT_NE(s.bin(60.0), s.bin(50.0));  // the bins are roughly logarithmic
-  EXPECT_EQ(taken[s.bin(60.0)], 0);
+  EXPECT_EQ(reached[s.bin(60.0)], 0);
   // More rows than one block, so the block-wise test is crossed.
   std::vector<double> m;
   std::vector<std::uint8_t> f;
@@ -132,29 +132,29 @@ TEST(GatherRows, KeepsTheValidRowsOfTheReachedBinsAndNothingElse) {
         static_cast<std::uint8_t>(i % 13 == 0 ? 0 : (kValid | (i % 2 ? kIncluded : 0)));
     m.push_back(flags == 0 ? std::nan("") : v);
     f.push_back(flags);
-    if (flags != 0 && taken[s.bin(v)] != 0) {
+    if (flags != 0 && reached[s.bin(v)] != 0) {
       want.emplace_back(v, static_cast<std::uint32_t>(2 * s.bin(v) + (i % 2)));
     }
   }
   GatheredRows g;
-  gather_rows(s, m.data(), f.data(), m.size(), slot_spans(taken), g);
-  ASSERT_EQ(g.values.size(), g.slots.size());
+  gather_rows(s, m.data(), f.data(), m.size(), cell_spans(reached), g);
+  ASSERT_EQ(g.values.size(), g.cells.size());
   std::vector<std::pair<double, std::uint32_t>> got;
-  for (std::size_t i = 0; i < g.values.size(); ++i) got.emplace_back(g.values[i], g.slots[i]);
+  for (std::size_t i = 0; i < g.values.size(); ++i) got.emplace_back(g.values[i], g.cells[i]);
   EXPECT_EQ(got, want);  // in row order
   EXPECT_GT(want.size(), 400u);
   // Counting while gathering gives the same rows and the plain counts.
   MetricBinCounter plain(s), gathering(s);
   plain.add(m.data(), f.data(), m.size());
   GatheredRows g2;
-  gathering.add(m.data(), f.data(), m.size(), slot_spans(taken), &g2);
+  gathering.add(m.data(), f.data(), m.size(), cell_spans(reached), &g2);
   MetricBins a, b;
   plain.flush_into(a);
   gathering.flush_into(b);
   EXPECT_EQ(a.included, b.included);
   EXPECT_EQ(a.excluded, b.excluded);
   EXPECT_EQ(g2.values, g.values);
-  EXPECT_EQ(g2.slots, g.slots);
+  EXPECT_EQ(g2.cells, g.cells);
 }
 
 }  // namespace

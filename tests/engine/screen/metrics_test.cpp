@@ -158,9 +158,9 @@ TEST(BinnedMetric, EqualsTheSortedOrderStatisticsAndDirectCountsForAnyScale) {
       RuleSetRows g;
       g.n_rows = r.n_rows;
       g.bins = r.bins;
-      g.gathered.taken.assign(kMetricBins + 1, 1);
-      g.gathered.taken[kMetricBins] = 0;
-      gather_rows(scale, r.metric.data(), r.flags.data(), n, slot_spans(g.gathered.taken),
+      g.gathered.complete.assign(kMetricBins + 1, 1);
+      g.gathered.complete[kMetricBins] = 0;
+      gather_rows(scale, r.metric.data(), r.flags.data(), n, cell_spans(g.gathered.complete),
                   g.gathered.parts.emplace_back());
       for (const RuleSetRows* source : {&r, &g}) {
         const std::string where = "trial " + std::to_string(trial) + " shift " +
@@ -207,7 +207,7 @@ TEST(BinnedMetric, EqualsTheSortedOrderStatisticsAndDirectCountsForAnyScale) {
       // with rows is a logic error, one that needs none is not.
       RuleSetRows none = g;
       none.gathered = {};
-      none.gathered.taken.assign(kMetricBins + 1, 0);
+      none.gathered.complete.assign(kMetricBins + 1, 0);
       BinnedMetric b(none);
       if (count(r).valid > 0) {
         EXPECT_THROW(b.select(kValid, 0), std::logic_error);
@@ -219,9 +219,9 @@ TEST(BinnedMetric, EqualsTheSortedOrderStatisticsAndDirectCountsForAnyScale) {
       BinnedMetric again(none, nullptr, [&](const std::vector<std::size_t>& bins) {
         asked.push_back(bins);
         GatheredBins out;
-        out.taken.assign(kMetricBins + 1, 0);
-        for (const std::size_t bin : bins) out.taken[bin] = 1;
-        gather_rows(scale, r.metric.data(), r.flags.data(), n, slot_spans(out.taken),
+        out.complete.assign(kMetricBins + 1, 0);
+        for (const std::size_t bin : bins) out.complete[bin] = 1;
+        gather_rows(scale, r.metric.data(), r.flags.data(), n, cell_spans(out.complete),
                     out.parts.emplace_back());
         return out;
       });
