@@ -54,7 +54,7 @@ class ScanPipeline {
   std::vector<RuleSetRows> run();
 
  private:
-  // Stage 1: what is read. `slot` keeps the rule set's sense: a rule set's column slot.
+  // Stage 1: what is read. A slot is one of a rule set's columns (expr::BoundExpr::slot).
   struct Plan {
     std::vector<std::string> names;              // the columns read, each once
     int id_column = -1;                          // index in `names` (per-row detail only)
