@@ -28,7 +28,7 @@ void add_discover_options(CLI::App* sub, DiscoverCliOptions& o) {
   sub->add_option("--objective", o.objective, "switch-over (default) or limit: the RPI that is minimised")
       ->check(CLI::IsMember({"switch-over", "limit"}));
   sub->add_flag("--params", o.params, "Also search the varied mount parameters (stiffness, damping, position)");
-  sub->add_option("--threads", o.threads, "Threads (default: every core)");
+  add_threads_option(sub, o.threads);
   sub->add_option("--format", o.format, "text (default) or json")->check(CLI::IsMember({"text", "json"}));
 }
 
@@ -54,12 +54,13 @@ struct RankCliOptions : DiscoverCliOptions {
 };
 
 int run(const RankCliOptions& opt) {
-  const screen::Dataset data = screen::Dataset::open(opt.data);
+  exec::Executor executor(opt.threads);
+  const screen::Dataset data = screen::Dataset::open(opt.data, &executor);
   discover::RankRequest req;
   req.target = resolve(data, opt);
   req.params = opt.params;
   req.objective = objective(opt);
-  req.threads = opt.threads;
+  req.executor = &executor;
   if (req.objective == discover::Objective::limit && std::isnan(req.target.limit)) {
     Diagnostic d;
     d.code = "discover-bad-option";

@@ -60,7 +60,8 @@ std::string command_line(const SuggestCliOptions& o) {
 int run(const SuggestCliOptions& opt) {
   if (!(opt.holdout >= 0.0 && opt.holdout < 1.0)) bad(fmt::format("--holdout {} is outside [0, 1)", opt.holdout), "e.g. --holdout 0.3");
   if (opt.inclusion.fraction) bad("suggest takes no --fraction", "give --match-included REF.req or --included N");
-  const screen::Dataset data = screen::Dataset::open(opt.data);
+  exec::Executor executor(opt.threads);
+  const screen::Dataset data = screen::Dataset::open(opt.data, &executor);
   discover::SuggestRequest req;
   req.target = resolve(data, opt);
   req.params = opt.params;
@@ -73,7 +74,7 @@ int run(const SuggestCliOptions& opt) {
   req.seed = opt.seed;
   req.bootstrap = opt.bootstrap;
   req.candidates = opt.candidates;
-  req.threads = opt.threads;
+  req.executor = &executor;
   req.command = command_line(opt);
   std::string tmp_dir;
   if (opt.out.empty()) {

@@ -284,7 +284,7 @@ RankResult rank(const screen::Dataset& data, const RankRequest& request) {
                                          names.begin() + static_cast<std::ptrdiff_t>(std::min(names.size(), g0 + kGroup)));
     std::vector<std::vector<double>> cols;
     read_columns(data, group, cols);
-    parallel_for(group.size(), request.threads, [&](std::size_t k) {
+    parallel_for(group.size(), request.executor, [&](std::size_t k) {
       Slot& s = slots[g0 + k];
       s.entry = rank_column(group[k], cols[k], ctx, request.objective, &s.skipped);
     });

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/exec/executor.hpp"
 #include "engine/discover/table.hpp"
 
 namespace mountscreen::discover {
@@ -41,7 +42,7 @@ struct RankRequest {
   Target target;
   bool params = false;  // also the varied mount parameters
   Objective objective = Objective::switch_over;
-  int threads = 0;
+  exec::Executor* executor = nullptr;  // the search's threads (not owned; null: the caller's)
   RowMask rows;  // the rows to count (empty: all); n applies to them
   // Restrict to these columns (empty: every candidate column).
   std::vector<std::string> columns;

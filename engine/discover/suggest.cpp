@@ -200,13 +200,13 @@ std::optional<Interval> interval(std::vector<double> v) {
 }
 
 Bootstrap bootstrap(const screen::RuleSetRows& rule, const screen::RuleSetRows* ref, double limit, int resamples,
-                    std::uint64_t seed, int threads) {
+                    std::uint64_t seed, exec::Executor* executor) {
   Bootstrap b;
   b.resamples = resamples;
   if (resamples <= 0) return b;
   const std::size_t n = rule.flags.size();
   std::vector<double> so(static_cast<std::size_t>(resamples), kNaN), li(so), dso(so), dli(so);
-  parallel_for(static_cast<std::size_t>(resamples), threads, [&](std::size_t k) {
+  parallel_for(static_cast<std::size_t>(resamples), executor, [&](std::size_t k) {
     std::mt19937_64 rng(seed * 1000003u + k);
     std::uniform_int_distribution<std::size_t> pick(0, n - 1);
     screen::RuleSetRows a, r;
@@ -325,7 +325,7 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
   rr.target.n = res.search_n;
   rr.params = req.params;
   rr.objective = req.objective;
-  rr.threads = req.threads;
+  rr.executor = req.executor;
   rr.rows = search;
   res.ranking = rank(data, rr);
   std::vector<std::string> names;
@@ -363,7 +363,7 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
   res.pairs = pairs.size();
   res.columns = names.size();
   res.searched = names;
-  parallel_for(pairs.size(), req.threads, [&](std::size_t k) {
+  parallel_for(pairs.size(), req.executor, [&](std::size_t k) {
     PairScore& ps = pairs[k];
     PairRows p = gather(t, ps.a, ps.b, sample_rows);
     if (p.x.size() < 3) return;
@@ -391,7 +391,7 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
     PairRows rows;
   };
   std::vector<Refined> fine(refined);
-  parallel_for(refined, req.threads, [&](std::size_t k) {
+  parallel_for(refined, req.executor, [&](std::size_t k) {
     Refined& f = fine[k];
     f.a = pairs[k].a;
     f.b = pairs[k].b;
@@ -548,7 +548,9 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
   } else if (!std::isnan(target.limit)) {
     ls.value = target.limit;
   }
-  screen::ScreenRun run = screen::run_screen(sets, data, ls);
+  screen::ScreenOptions so;
+  so.executor = req.executor;
+  screen::ScreenRun run = screen::run_screen(sets, data, ls, so);
   // Figures on each part, and the comments with them.
   const screen::RuleSetRows& rule_rows = run.rows.back();
   const screen::RuleSetRows* ref_rows = ref ? &run.rows.front() : nullptr;
@@ -575,7 +577,7 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
     figures += "\n";
     res.parts.push_back(std::move(pf));
   }
-  res.bootstrap = bootstrap(rule_rows, ref_rows, target.limit, req.bootstrap, req.seed, req.threads);
+  res.bootstrap = bootstrap(rule_rows, ref_rows, target.limit, req.bootstrap, req.seed, req.executor);
   if (res.bootstrap.switch_over_rpi) {
     figures += fmt::format("#   bootstrap ({} resamples), 95 % interval of the switch-over RPI: [{:.4f}, {:.4f}]\n",
                            res.bootstrap.resamples, res.bootstrap.switch_over_rpi->lo, res.bootstrap.switch_over_rpi->hi);

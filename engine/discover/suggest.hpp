@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/exec/executor.hpp"
 #include "engine/discover/rank.hpp"
 #include "engine/screen/screening.hpp"
 
@@ -73,7 +74,7 @@ struct SuggestRequest {
   std::uint64_t seed = 1;
   int bootstrap = 200;
   std::size_t candidates = 10;  // listed
-  int threads = 0;
+  exec::Executor* executor = nullptr;  // the search's threads (not owned; null: the caller's)
   std::string rule_path;  // where the winner is written (its figures are measured from it)
   std::string command;    // the command line, for the file's comments
 };

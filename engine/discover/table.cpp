@@ -3,14 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "engine/diag/diagnostic.hpp"
 
@@ -150,34 +148,13 @@ Figures Scorer::score(double limit) const {
   return f;
 }
 
-void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& fn) {
-  std::size_t t = threads > 0 ? static_cast<std::size_t>(threads)
-                              : std::max(1u, std::thread::hardware_concurrency());
-  t = std::min(t, n);
-  if (t <= 1) {
-    for (std::size_t i = 0; i < n; ++i) fn(i);
+void parallel_for(std::size_t n, exec::Executor* executor,
+                  const std::function<void(std::size_t)>& fn) {
+  if (executor != nullptr) {
+    executor->parallel_for(n, fn);
     return;
   }
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> failed{false};
-  std::vector<std::exception_ptr> errors(n);
-  auto work = [&] {
-    for (std::size_t i; !failed.load() && (i = next.fetch_add(1)) < n;) {
-      try {
-        fn(i);
-      } catch (...) {
-        errors[i] = std::current_exception();
-        failed = true;
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t k = 1; k < t; ++k) pool.emplace_back(work);
-  work();
-  for (auto& th : pool) th.join();
-  for (auto& e : errors) {
-    if (e) std::rethrow_exception(e);
-  }
+  for (std::size_t i = 0; i < n; ++i) fn(i);
 }
 
 }  // namespace mountscreen::discover

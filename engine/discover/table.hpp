@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/exec/executor.hpp"
 #include "engine/screen/dataset.hpp"
 #include "engine/screen/metrics.hpp"
 
@@ -77,9 +78,10 @@ class Scorer {
   screen::RuleSetRows rows_;
 };
 
-// Runs fn(0..n-1) on up to `threads` threads (<= 0: every core); each index once;
-// the first exception by index is rethrown.
-void parallel_for(std::size_t n, int threads, const std::function<void(std::size_t)>& fn);
+// Runs fn(0..n-1) on `executor`'s threads (null: on the caller's, in order), with
+// its first-error rule (engine/exec/executor.hpp).
+void parallel_for(std::size_t n, exec::Executor* executor,
+                  const std::function<void(std::size_t)>& fn);
 
 // The inclusion count every candidate is scored at.
 struct Inclusion {

@@ -47,7 +47,8 @@ RankResult rank_at(const std::string& path, std::int64_t n, double limit, Object
   req.target.n = n;
   req.target.limit = limit;
   req.objective = o;
-  req.threads = 2;
+  exec::Executor executor(2);
+  req.executor = &executor;
   return rank(data, req);
 }
 

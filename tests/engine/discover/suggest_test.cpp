@@ -78,7 +78,8 @@ TEST_F(SuggestTest, TheWinnerIsWithinOneHundredthOfAnExhaustiveScanOfTheSearched
   req.target.n = static_cast<std::int64_t>(n);
   req.holdout = 0.0;  // search on every row, so the scan sees the same rows
   req.bootstrap = 0;
-  req.threads = 2;
+  exec::Executor executor(2);
+  req.executor = &executor;
   req.rule_path = (dir / "suggested.req").string();
   const SuggestResult r = suggest(data, req);
   ASSERT_FALSE(r.candidates.empty());
