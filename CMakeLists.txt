@@ -15,6 +15,8 @@ option(MOUNTSCREEN_BUILD_TESTS "Build the test suite" ON)
 option(MOUNTSCREEN_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(MOUNTSCREEN_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 option(MOUNTSCREEN_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(MOUNTSCREEN_BUILD_REPORT
+  "Build the HTML report (--report); needs Node.js and the npm packages of scripts/install-report-web.sh" ON)
 option(MOUNTSCREEN_STATIC_PROGRAM
   "Link the screen program statically (starts ~4 ms sooner: no dynamic loading of 13 libraries)" OFF)
 if(MOUNTSCREEN_STATIC_PROGRAM AND MOUNTSCREEN_SANITIZE)
@@ -34,11 +36,17 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(pegtl 3.2 REQUIRED)
 
 # How fmt and toml++ are linked, said once. Debian ships both as shared libraries
-# only; a static program uses their header-only forms (their own supported modes).
+# only. fmt is used in its compiled mode everywhere (no translation unit compiles its
+# implementation, as the header-only mode makes each of them do); a static program
+# links that implementation compiled once (cmake/fmt/format.cc). toml++, included by
+# one library, uses its header-only form there.
 add_library(mountscreen_fmt INTERFACE)
 add_library(mountscreen_toml INTERFACE)
 if(MOUNTSCREEN_STATIC_PROGRAM)
-  target_link_libraries(mountscreen_fmt INTERFACE fmt::fmt-header-only)
+  add_library(mountscreen_fmt_static STATIC cmake/fmt/format.cc)
+  get_target_property(MOUNTSCREEN_FMT_INCLUDE fmt::fmt INTERFACE_INCLUDE_DIRECTORIES)
+  target_include_directories(mountscreen_fmt_static SYSTEM PUBLIC ${MOUNTSCREEN_FMT_INCLUDE})
+  target_link_libraries(mountscreen_fmt INTERFACE mountscreen_fmt_static)
   get_target_property(MOUNTSCREEN_TOML_INCLUDE tomlplusplus::tomlplusplus INTERFACE_INCLUDE_DIRECTORIES)
   target_include_directories(mountscreen_toml SYSTEM INTERFACE ${MOUNTSCREEN_TOML_INCLUDE})
   target_compile_definitions(mountscreen_toml INTERFACE TOML_HEADER_ONLY=1)
