@@ -6,6 +6,17 @@
 # library at build time, so a report is one file that needs no network. So is the
 # scatterplots' point painter, WebAssembly assembled from cloud.wat with the pinned wabt
 # (compile_kernel.mjs).
+if(NOT MOUNTSCREEN_BUILD_REPORT)
+  # Configured without the report (no Node.js needed): the same library with assets
+  # that stop every --report with report-not-built (docs/errors.md).
+  add_library(mountscreen_report report.cpp report_page.cpp report_unavailable.cpp)
+  target_include_directories(mountscreen_report PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(mountscreen_report
+    PUBLIC mountscreen_screen
+    PRIVATE nlohmann_json::nlohmann_json mountscreen_fmt mountscreen_options)
+  return()
+endif()
+
 set(REPORT_WEB_DIR ${CMAKE_CURRENT_SOURCE_DIR}/web/node_modules)
 set(REPORT_JS
   ${REPORT_WEB_DIR}/vega/build/vega.min.js
@@ -18,7 +29,8 @@ foreach(js IN LISTS REPORT_JS REPORT_VEGA_LITE)
       "The report inlines the pinned Vega libraries and compiles its charts with the\n"
       "pinned Vega-Lite; install them with\n"
       "  bash scripts/install-report-web.sh\n"
-      "(scripts/install-deps.sh runs it too), then configure again.")
+      "(scripts/install-deps.sh runs it too), then configure again; or configure with\n"
+      "-DMOUNTSCREEN_BUILD_REPORT=OFF to build without the report.")
   endif()
 endforeach()
 find_program(MOUNTSCREEN_NODE node)
@@ -27,7 +39,8 @@ if(NOT MOUNTSCREEN_NODE)
     "mountscreen_report: node (Node.js) not found.\n"
     "The report's charts are compiled from Vega-Lite to Vega at build time with node;\n"
     "install it with scripts/install-deps.sh (Debian package nodejs), or pass\n"
-    "-DMOUNTSCREEN_NODE=/path/to/node.")
+    "-DMOUNTSCREEN_NODE=/path/to/node, or configure with -DMOUNTSCREEN_BUILD_REPORT=OFF\n"
+    "to build without the report.")
 endif()
 
 set(REPORT_CHARTS_JSON ${CMAKE_CURRENT_BINARY_DIR}/report_charts.json)

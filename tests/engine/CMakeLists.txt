@@ -54,10 +54,16 @@ mountscreen_add_test(metric_bins_test SOURCES screen/metric_bins_test.cpp LIBS m
 mountscreen_add_test(scan_pipeline_test SOURCES screen/scan_pipeline_test.cpp LIBS mountscreen_screen mountscreen_test_support)
 mountscreen_add_test(screen_command_test SOURCES cli/screen_command_test.cpp
   LIBS mountscreen_io mountscreen_test_support nlohmann_json::nlohmann_json LABELS cli RUNS_SCREEN)
-mountscreen_add_test(golden_rules_test SOURCES screen/golden_rules_test.cpp LIBS mountscreen_screen mountscreen_test_support)
+# Without the report, --report must stop with report-not-built.
+target_compile_definitions(screen_command_test PRIVATE
+  MOUNTSCREEN_HAVE_REPORT=$<BOOL:${MOUNTSCREEN_BUILD_REPORT}>)
+mountscreen_add_test(golden_rules_test SOURCES screen/golden_rules_test.cpp
+  LIBS mountscreen_screen mountscreen_test_support nlohmann_json::nlohmann_json RUNS_SCREEN)
 
-mountscreen_add_test(report_test SOURCES report/report_test.cpp
-  LIBS mountscreen_report mountscreen_test_support nlohmann_json::nlohmann_json LABELS report)
+if(MOUNTSCREEN_BUILD_REPORT)
+  mountscreen_add_test(report_test SOURCES report/report_test.cpp
+    LIBS mountscreen_report mountscreen_test_support nlohmann_json::nlohmann_json LABELS report)
+endif()
 
 mountscreen_add_test(discover_rank_test SOURCES discover/rank_test.cpp LIBS mountscreen_discover mountscreen_test_support)
 mountscreen_add_test(discover_suggest_test SOURCES discover/suggest_test.cpp LIBS mountscreen_discover mountscreen_test_support)

@@ -3,6 +3,9 @@
 # screenshot (build/<preset>/tests/report/*.png) for a person to look at.
 # Needs node, Debian's chromium and engine/report/web/node_modules
 # (scripts/install-deps.sh installs all three).
+if(NOT MOUNTSCREEN_BUILD_REPORT)
+  return()  # configured without the report: nothing to open
+endif()
 find_program(MOUNTSCREEN_NODE node)
 if(NOT MOUNTSCREEN_NODE)
   message(WARNING "node not found: the report tests are not registered (run scripts/install-deps.sh)")
