@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang-14, ASan + UBSan) for the untrusted inputs --
-# the Parquet reader and the rule-file parser -- and runs each for a bounded time.
+# the Parquet reader and the rule-file parser -- and runs each for a bounded time,
+# both at once when there are two CPUs or more.
 #   scripts/fuzz.sh [seconds per target]     (default 60)
 # A crashing input is written to the target's crashes/ folder (commit it: a unit test
 # replays every file there) and the script exits non-zero.
@@ -33,7 +34,17 @@ run() {
 
 mkdir -p build/fuzz/parquet-seeds
 cp -n tests/data/parquet/*.parquet build/fuzz/parquet-seeds/ 2>/dev/null || true
+# Side by side when there are CPUs for both: each still fuzzes for the full time on
+# a CPU of its own.
+parquet() { run parquet_reader_fuzz build/fuzz/parquet-seeds tests/data/parquet/crashes -max_len=300000; }
+rules() { run rule_parser_fuzz tests/fuzz/corpus/rules tests/grammar/crashes -max_len=4096 -dict=tests/fuzz/rules.dict; }
 status=0
-run parquet_reader_fuzz build/fuzz/parquet-seeds tests/data/parquet/crashes -max_len=300000 || status=1
-run rule_parser_fuzz tests/fuzz/corpus/rules tests/grammar/crashes -max_len=4096 -dict=tests/fuzz/rules.dict || status=1
+if [ "$(nproc)" -ge 2 ]; then
+  parquet & parquet_pid=$!
+  rules || status=1
+  wait "$parquet_pid" || status=1
+else
+  parquet || status=1
+  rules || status=1
+fi
 exit "$status"
