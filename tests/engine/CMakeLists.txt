@@ -46,6 +46,20 @@ add_subdirectory(cli)
 
 mountscreen_add_test(binder_test SOURCES expr/binder_test.cpp LIBS mountscreen_expr mountscreen_grammar)
 mountscreen_add_test(program_test SOURCES expr/program_test.cpp LIBS mountscreen_expr mountscreen_test_support)
+# The same tests against each compiled variant of the block kernel on its own
+# (engine/expr/vector_clones.hpp), not the one chosen at load time: program.cpp built
+# again without clones, for the baseline ISA and with -mavx2; its objects come before
+# mountscreen_expr's, whose program.cpp is then not linked.
+foreach(isa baseline avx2)
+  add_library(program_${isa}_kernel OBJECT ${PROJECT_SOURCE_DIR}/engine/expr/program.cpp)
+  target_link_libraries(program_${isa}_kernel PRIVATE mountscreen_expr mountscreen_options)
+  target_compile_definitions(program_${isa}_kernel PRIVATE MS_NO_VECTOR_CLONES)
+  mountscreen_add_test(program_${isa}_test SOURCES expr/program_test.cpp
+                       $<TARGET_OBJECTS:program_${isa}_kernel>
+                       LIBS mountscreen_expr mountscreen_test_support)
+endforeach()
+target_compile_options(program_avx2_kernel PRIVATE -mavx2)
+target_compile_definitions(program_avx2_test PRIVATE MS_TEST_AVX2_KERNEL)
 mountscreen_add_test(ranges_test SOURCES expr/ranges_test.cpp LIBS mountscreen_expr mountscreen_test_support)
 mountscreen_add_test(evaluation_test SOURCES screen/evaluation_test.cpp LIBS mountscreen_screen mountscreen_test_support)
 mountscreen_add_test(metrics_test SOURCES screen/metrics_test.cpp LIBS mountscreen_screen)

@@ -1,5 +1,7 @@
 // The vectorised program against the scalar reference evaluator on random
 // expressions and random data (NaNs and NULLs included): they must agree row by row.
+// Built three times (tests/engine/CMakeLists.txt): with the kernel variant chosen at
+// load time, and with the baseline and the AVX2 variant each on its own.
 #include "engine/expr/program.hpp"
 
 #include <gtest/gtest.h>
@@ -16,7 +18,16 @@ namespace {
 
 using fixtures::RandomExpr;
 
+// The AVX2 build of the kernel runs only on a CPU that has it.
+#ifdef MS_TEST_AVX2_KERNEL
+#define MS_SKIP_WITHOUT_KERNEL_ISA() \
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "this CPU has no AVX2"
+#else
+#define MS_SKIP_WITHOUT_KERNEL_ISA() static_cast<void>(0)
+#endif
+
 TEST(Program, AgreesWithTheReferenceEvaluator) {
+  MS_SKIP_WITHOUT_KERNEL_ISA();
   std::mt19937 rng(42);
   constexpr int kSlots = 4;
   constexpr std::size_t kRows = 1000;
@@ -118,6 +129,7 @@ namespace {
 // the program fuses into one multiply-add pass, against the reference row by row,
 // with infinities (inf * c1 + c2 stays inf; -inf <= ... holds) and NaNs.
 TEST(Program, FusedMultiplyAddAgreesWithTheReference) {
+  MS_SKIP_WITHOUT_KERNEL_ISA();
   const auto col = [](int slot) {
     BoundExpr e;
     e.op = Op::column;
