@@ -5,7 +5,6 @@
 #include <lz4.h>
 #include <snappy.h>
 #include <zlib.h>
-#define ZSTD_STATIC_LINKING_ONLY  // ZSTD_decompressionMargin, ZSTD_DECOMPRESSION_MARGIN
 #include <zstd.h>
 
 #include <cstring>
@@ -219,34 +218,6 @@ void Decompressor::run(int codec, std::span<const std::uint8_t> in, std::span<st
     throw CodecError(fmt::format("ZSTD data are corrupt ({})", ZSTD_getErrorName(n)));
   }
   expect_size(n, out.size(), "ZSTD");
-}
-
-std::size_t in_place_margin(int codec, std::size_t out_size) {
-  if (static_cast<Codec>(codec) != Codec::zstd) return 0;
-  // ZSTD_DECOMPRESSION_MARGIN for one frame of the largest block size, plus the
-  // headers of more frames: a writer may cut a page into several.
-  return ZSTD_DECOMPRESSION_MARGIN(out_size, ZSTD_BLOCKSIZE_MAX) + 64;
-}
-
-bool Decompressor::run_in_place(int codec, std::span<const std::uint8_t> in, std::uint8_t* out,
-                                std::size_t out_size) {
-  if (static_cast<Codec>(codec) != Codec::zstd || in.empty()) return false;
-  const std::uint8_t* const end = in.data() + in.size();
-  if (end < out + out_size) return false;
-  // Reads only the frames' block headers; an error (corrupt frames) takes the ordinary
-  // path, which reports it.
-  const std::size_t margin = ZSTD_decompressionMargin(in.data(), in.size());
-  if (ZSTD_isError(margin) || static_cast<std::size_t>(end - out) - out_size < margin) return false;
-  if (!zstd_) zstd_ = ZSTD_createDCtx();
-  if (!zstd_) throw CodecError("out of memory for a ZSTD context");
-  const std::size_t n =
-      ZSTD_decompressDCtx(static_cast<ZSTD_DCtx*>(zstd_), out, static_cast<std::size_t>(end - out),
-                          in.data(), in.size());
-  if (ZSTD_isError(n)) {
-    throw CodecError(fmt::format("ZSTD data are corrupt ({})", ZSTD_getErrorName(n)));
-  }
-  expect_size(n, out_size, "ZSTD");
-  return true;
 }
 
 Compressor::~Compressor() {

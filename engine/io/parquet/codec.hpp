@@ -40,23 +40,10 @@ class Decompressor {
   Decompressor& operator=(Decompressor&&) = delete;
   // Decompresses `in` into exactly `out.size()` bytes.
   void run(int codec, std::span<const std::uint8_t> in, std::span<std::uint8_t> out);
-  // In place: decompresses `in`, which ends a buffer that starts at `out`, into the
-  // `out_size` bytes at `out`, overwriting `in` as it goes (zstd's documented in-place
-  // mode; no second buffer for the compressed bytes). False, with nothing written, for
-  // another codec or when the buffer leaves less than the frames' margin beyond
-  // `out_size` (ZSTD_decompressionMargin).
-  bool run_in_place(int codec, std::span<const std::uint8_t> in, std::uint8_t* out,
-                    std::size_t out_size);
 
  private:
   void* zstd_ = nullptr;  // ZSTD_DCtx
 };
-
-// Room to leave after the `out_size` bytes a page decompresses to, so that its
-// compressed bytes placed at the end of that room can be decompressed in place
-// (Decompressor::run_in_place): an upper bound for any frames of `codec` producing
-// `out_size` bytes; 0 for the codecs that cannot decompress in place.
-std::size_t in_place_margin(int codec, std::size_t out_size);
 
 // Decompresses `in` into exactly `out.size()` bytes (with a temporary context).
 void decompress(int codec, std::span<const std::uint8_t> in, std::span<std::uint8_t> out);

@@ -374,15 +374,9 @@ struct Workspace {
   // chunk slightly larger than the first: 2.8 MB of fresh memory per worker, not 1).
   detail::OverwrittenBuffer<std::uint8_t> chunk;
   std::vector<std::uint8_t> scratch;
-  // A v2 page's levels, kept before its values decompress in place over them.
-  std::vector<std::uint8_t> level_copy;
   std::vector<std::uint32_t> levels, idx;
   Decompressor decompressor;
 };
-
-// The longest level prefix a compressed v1 page may put before its rows when it
-// decompresses straight to them (ChunkDecoder::direct_page).
-constexpr std::size_t kMaxLevelPrefix = 16;
 
 class ChunkDecoder {
  public:
@@ -397,15 +391,11 @@ class ChunkDecoder {
 
   // Decodes the chunk into `reuse`, whose vectors' capacity is kept.
   Column decode(Column reuse = {});
-  // DOUBLE values go to `allocate(rows, tail)` (called once the row count is checked)
-  // instead of the Column's vector, with `headroom` writable bytes before it and `tail`
-  // after its `rows` values: for read_double_chunk. The returned Column then carries
-  // only the validity. A zstd chunk is read into the end of that storage and its pages
-  // decompressed in place (see decode()).
-  void decode_into(std::function<std::uint8_t*(std::size_t rows, std::size_t tail)> allocate,
-                   std::size_t headroom) {
+  // DOUBLE values go to `allocate(rows)` (called once the row count is checked)
+  // instead of the Column's vector: for read_double_chunk. The returned Column then
+  // carries only the validity.
+  void decode_into(std::function<double*(std::size_t rows)> allocate) {
     allocate_ = std::move(allocate);
-    headroom_ = headroom;
   }
 
  private:
@@ -423,11 +413,12 @@ class ChunkDecoder {
                  bool levels_prefixed, std::size_t n, int encoding);
   void indices(std::span<const std::uint8_t> data, std::size_t n, std::size_t dict_size);
   std::size_t read_levels(std::span<const std::uint8_t> levels, std::size_t n);
-  bool direct_page(std::span<const std::uint8_t> in, std::size_t out_size, std::size_t n,
-                   int encoding, bool prefixed, std::span<const std::uint8_t> levels);
   template <class T>
   T* values_base(std::vector<T>& v) {
-    return direct_ != nullptr ? reinterpret_cast<T*>(direct_) : v.data();
+    if constexpr (std::is_same_v<T, double>) {
+      if (direct_ != nullptr) return direct_;
+    }
+    return v.data();
   }
   void require_dictionary() const {
     if (!have_dict_)
@@ -445,17 +436,9 @@ class ChunkDecoder {
   bool have_dict_ = false;
   ColumnValues dict_;
   Workspace& ws_;
-  // Whether the next `n` values written (from row_ on) end at or before `limit`, which
-  // lies in the values' storage; always, when the chunk is not read in place.
-  [[nodiscard]] bool values_end_before(std::size_t n, const std::uint8_t* limit) const {
-    if (!in_place_) return true;
-    return n <= rows_ - row_ && direct_ + (row_ + n) * sizeof(double) <= limit;
-  }
 
-  std::function<std::uint8_t*(std::size_t, std::size_t)> allocate_;  // see decode_into
-  std::uint8_t* direct_ = nullptr;
-  std::size_t headroom_ = 0;
-  bool in_place_ = false;  // the chunk's bytes lie at the end of the values' storage
+  std::function<double*(std::size_t)> allocate_;  // see decode_into
+  double* direct_ = nullptr;
 };
 
 void ChunkDecoder::indices(std::span<const std::uint8_t> data, std::size_t n,
@@ -703,100 +686,6 @@ void ChunkDecoder::data_page(std::span<const std::uint8_t> values,
   row_ += n;
 }
 
-// A compressed PLAIN page of fixed-width values without NULLs decompresses straight
-// to its rows, not into a page buffer to be copied from: the page's definition levels
-// (a v1 page starts with them) land in the few bytes before the rows, saved and put
-// back around the call, which are either rows of an earlier page or the caller's
-// headroom. Whether a page qualifies shows in its size: with every value present
-// its levels are one run whose length is known, so the size must be exactly that
-// prefix plus n values; anything else (NULLs, other level encodings) takes the
-// general path, as does a page whose levels, once read, say otherwise.
-bool ChunkDecoder::direct_page(std::span<const std::uint8_t> in, std::size_t out_size,
-                               std::size_t n, int encoding, bool prefixed,
-                               std::span<const std::uint8_t> levels) {
-  if (meta_.codec == 0 || static_cast<Encoding>(encoding) != Encoding::plain) return false;
-  if (n > rows_ - row_) return false;  // the general path reports it
-  std::size_t width = 0;
-  std::uint8_t* base = nullptr;
-  std::visit(
-      [&](auto& v) {
-        using V = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<V, std::vector<double>> ||
-                      std::is_same_v<V, std::vector<float>> ||
-                      std::is_same_v<V, std::vector<std::int64_t>> ||
-                      std::is_same_v<V, std::vector<std::int32_t>>) {
-          width = sizeof(typename V::value_type);
-          base = reinterpret_cast<std::uint8_t*>(values_base(v));
-        }
-      },
-      column_.values);
-  if (width == 0) return false;
-  const bool optional = leaf_.max_definition_level > 0;
-  const int level_width = bit_width_of(static_cast<std::uint64_t>(leaf_.max_definition_level));
-  // The levels of n present values as one RLE run: varint(n << 1), then the level in
-  // ceil(width / 8) bytes; a v1 page prefixes them with their 4-byte length.
-  std::size_t prefix = 0;
-  if (prefixed && optional) {
-    std::size_t varint = 1;
-    for (std::uint64_t h = static_cast<std::uint64_t>(n) << 1; h >= 0x80; h >>= 7) ++varint;
-    prefix = 4 + varint + static_cast<std::size_t>((level_width + 7) / 8);
-  }
-  if (n > (std::numeric_limits<std::size_t>::max() - prefix) / width ||
-      out_size != prefix + n * width) {
-    return false;
-  }
-  std::uint8_t* dst = base + row_ * width;
-  const std::size_t room = row_ * width + (direct_ != nullptr ? headroom_ : 0);
-  if (prefix > kMaxLevelPrefix || prefix > room) return false;
-  std::uint8_t saved[kMaxLevelPrefix], head[kMaxLevelPrefix];
-  std::memcpy(saved, dst - prefix, prefix);
-  if (in_place_ && !levels.empty()) {
-    // A V2 page's levels precede its values in the chunk, where the values are about
-    // to be written.
-    ws_.level_copy.assign(levels.begin(), levels.end());
-    levels = ws_.level_copy;
-  }
-  try {
-    if (in_place_) {
-      // False: too little room past this page for its margin; the caller moves the
-      // rest of the chunk out and asks again.
-      if (!ws_.decompressor.run_in_place(meta_.codec, in, dst - prefix, out_size)) return false;
-    } else {
-      ws_.decompressor.run(meta_.codec, in, std::span<std::uint8_t>(dst - prefix, out_size));
-    }
-  } catch (const CodecError& e) {
-    std::memcpy(dst - prefix, saved, prefix);
-    page_fail("parquet-bad-compressed-data", e.what());
-  }
-  std::memcpy(head, dst - prefix, prefix);
-  std::memcpy(dst - prefix, saved, prefix);
-  if (optional) {
-    std::span<const std::uint8_t> lv = levels;
-    bool as_predicted = true;
-    if (prefixed) {
-      std::uint32_t len;
-      std::memcpy(&len, head, 4);
-      as_predicted = len == prefix - 4;
-      lv = std::span<const std::uint8_t>(head + 4, prefix - 4);
-    }
-    // Every level must say present (a NULL marks its row; the general path below
-    // then marks it again, the same way).
-    as_predicted = as_predicted && read_levels(lv, n) == n;
-    if (!as_predicted) {
-      // Not the layout the size suggested: the page as decompressed, through the
-      // general path.
-      ws_.scratch.resize(out_size);
-      std::memcpy(ws_.scratch.data(), head, prefix);
-      std::memcpy(ws_.scratch.data() + prefix, dst, n * width);
-      const std::span<const std::uint8_t> page(ws_.scratch);
-      data_page(page, prefixed ? page : levels, prefixed, n, encoding);
-      return true;
-    }
-  }
-  row_ += n;
-  return true;
-}
-
 Column ChunkDecoder::decode(Column reuse) {
   const std::string& file = src_.name();
   column_ = std::move(reuse);
@@ -863,23 +752,6 @@ Column ChunkDecoder::decode(Column reuse) {
                      leaf_.descriptor.name, rows_, options_.max_chunk_bytes));
   }
   const auto chunk_len = rows_ == 0 ? 0 : static_cast<std::size_t>(meta_.total_compressed_size);
-  // A zstd chunk of DOUBLE values is read into the end of the values' own storage, with
-  // room past the values for the frames' margin, and its pages decompress in place:
-  // no second megabyte-sized buffer per column chunk, fresh memory being the dearest
-  // part of a short scan on this project's virtual machines (docs/benchmarks.md). The
-  // pages are written left to right and each one's compressed bytes lie at or right of
-  // where zstd's in-place mode needs them; a page that would write over bytes still to
-  // be read first moves the rest of the chunk to the workspace's buffer. The margin
-  // (about one 128 KiB zstd block) stays with each decoded chunk a scan holds, while the
-  // buffer it spares is one per worker: only a chunk four margins long is read in place.
-  std::size_t tail = 0;
-  if (allocate_ && std::holds_alternative<std::vector<double>>(column_.values)) {
-    const std::size_t values_bytes = rows_ * sizeof(double);
-    const std::size_t margin = in_place_margin(meta_.codec, values_bytes);
-    if (margin > 0 && chunk_len / 4 >= margin) {
-      tail = margin + kMaxLevelPrefix + (chunk_len > values_bytes ? chunk_len - values_bytes : 0);
-    }
-  }
   std::visit(
       [&](auto& v) {
         using V = std::decay_t<decltype(v)>;
@@ -888,25 +760,16 @@ Column ChunkDecoder::decode(Column reuse) {
         } else if (!allocate_) {
           v.resize(rows_);
         } else if constexpr (std::is_same_v<V, std::vector<double>>) {
-          direct_ = allocate_(rows_, tail);
+          direct_ = allocate_(rows_);
         } else {
           throw std::logic_error("ChunkDecoder::decode_into: only for DOUBLE columns");
         }
       },
       column_.values);
   if (rows_ == 0) return std::move(column_);
-  in_place_ = tail > 0;
-  std::uint8_t* const bytes = in_place_ ? direct_ + rows_ * sizeof(double) + tail - chunk_len
-                                        : ws_.chunk.get(chunk_len, chunk_len / 8);
+  std::uint8_t* const bytes = ws_.chunk.get(chunk_len, chunk_len / 8);
   src_.read(static_cast<std::uint64_t>(start), chunk_len, bytes);
-  std::span<const std::uint8_t> buf(bytes, chunk_len);
-  // The bytes from `from` on to the workspace's buffer, at the same offsets.
-  const auto move_out = [&](std::size_t from) {
-    std::uint8_t* const moved = ws_.chunk.get(chunk_len, chunk_len / 8);
-    std::memcpy(moved + from, buf.data() + from, chunk_len - from);
-    buf = std::span<const std::uint8_t>(moved, chunk_len);
-    in_place_ = false;
-  };
+  const std::span<const std::uint8_t> buf(bytes, chunk_len);
 
   std::size_t pos = 0;
   std::uint64_t string_bytes = 0;
@@ -918,7 +781,6 @@ Column ChunkDecoder::decode(Column reuse) {
                        row_, rows_),
            "the file is truncated or corrupt");
     }
-    const std::size_t header_pos = pos;
     CompactReader hr(buf.subspan(pos), file, page_offset_, "page header");
     const PageHeader ph = read_page_header(hr);
     pos += hr.position();
@@ -928,14 +790,8 @@ Column ChunkDecoder::decode(Column reuse) {
                 fmt::format("a page of {} bytes runs past the end of its column chunk",
                             ph.compressed_page_size));
     }
-    const std::size_t body_pos = pos;
-    auto body = buf.subspan(pos, static_cast<std::size_t>(ph.compressed_page_size));
+    const auto body = buf.subspan(pos, static_cast<std::size_t>(ph.compressed_page_size));
     pos += static_cast<std::size_t>(ph.compressed_page_size);
-    // In place, before a page whose writes could reach bytes still to be read.
-    const auto move_page_out = [&] {
-      move_out(header_pos);
-      body = buf.subspan(body_pos, body.size());
-    };
     const auto page_type = static_cast<PageType>(ph.type);
     if (page_type == PageType::index_page) continue;
     if (page_type != PageType::data_page && page_type != PageType::data_page_v2 &&
@@ -978,19 +834,8 @@ Column ChunkDecoder::decode(Column reuse) {
                                 encoding_name(ph.data->definition_level_encoding)));
         }
         const auto n = static_cast<std::size_t>(ph.data->num_values);
-        bool done = direct_page(body, usize, n, ph.data->encoding, true, {});
-        // Refused straight to the rows (say, too little room for zstd's margin): they are
-        // decompressed to the scratch and copied, which may write up to this page's end
-        // and no further. Past it, the rest of the chunk moves out first and the
-        // straight way is tried again there.
-        if (!done && !values_end_before(n, body.data() + body.size())) {
-          move_page_out();
-          done = direct_page(body, usize, n, ph.data->encoding, true, {});
-        }
-        if (!done) {
-          const auto data = decompress_to(body, usize);
-          data_page(data, data, true, n, ph.data->encoding);
-        }
+        const auto data = decompress_to(body, usize);
+        data_page(data, data, true, n, ph.data->encoding);
       } else {
         if (!ph.data_v2) page_fail("parquet-corrupt-page", "a V2 data page lacks its header");
         const DataPageHeaderV2& h = *ph.data_v2;
@@ -1007,22 +852,9 @@ Column ChunkDecoder::decode(Column reuse) {
         // writers emit anyway (runs without value bytes) says nothing, and is skipped.
         const auto n = static_cast<std::size_t>(h.num_values);
         const bool compressed = h.is_compressed && meta_.codec != 0;
-        const auto levels_of = [&] {
-          return body.subspan(static_cast<std::size_t>(h.repetition_levels_byte_length),
-                              static_cast<std::size_t>(h.definition_levels_byte_length));
-        };
-        const auto direct = [&] {
-          return compressed &&
-                 direct_page(body.subspan(lv), usize - lv, n, h.encoding, false, levels_of());
-        };
-        if (direct()) continue;
-        // Values read from the page itself must not be written over; decompressed to
-        // the scratch first, they may reach its body's end.
-        if (!values_end_before(n, compressed ? body.data() + body.size() : body.data())) {
-          move_page_out();
-          if (direct()) continue;
-        }
-        const auto levels = levels_of();
+        const auto levels =
+            body.subspan(static_cast<std::size_t>(h.repetition_levels_byte_length),
+                         static_cast<std::size_t>(h.definition_levels_byte_length));
         std::span<const std::uint8_t> values = body.subspan(lv);
         if (compressed) values = decompress_to(values, usize - lv);
         data_page(values, levels, false, n, h.encoding);
@@ -1216,11 +1048,10 @@ void ParquetReader::read_chunk(std::size_t group, std::size_t column, Column& ou
   out = dec.decode(std::move(out));  // validity empty unless it holds a NULL
 }
 
-std::uint8_t* DoubleChunk::allocate(std::size_t rows, std::size_t tail_bytes) {
-  double* const storage =
-      buffer_.get(kHeadroom + rows + (tail_bytes + sizeof(double) - 1) / sizeof(double));
+double* DoubleChunk::allocate(std::size_t rows) {
+  double* const storage = buffer_.get(rows);
   rows_ = rows;
-  return reinterpret_cast<std::uint8_t*>(storage + kHeadroom);
+  return storage;
 }
 
 void ParquetReader::read_double_chunk(std::size_t group, std::size_t column, DoubleChunk& out,
@@ -1231,8 +1062,7 @@ void ParquetReader::read_double_chunk(std::size_t group, std::size_t column, Dou
   }
   ChunkDecoder dec = impl_->decoder(group, leaf, worker, "read_double_chunk");
   out.rows_ = 0;
-  dec.decode_into([&out](std::size_t rows, std::size_t tail) { return out.allocate(rows, tail); },
-                  DoubleChunk::kHeadroom * sizeof(double));
+  dec.decode_into([&out](std::size_t rows) { return out.allocate(rows); });
   Column validity;
   validity.validity = std::move(out.validity_);
   out.validity_ = std::move(dec.decode(std::move(validity)).validity);

@@ -101,24 +101,21 @@ class OverwrittenBuffer {
 }  // namespace detail
 
 // A DOUBLE column chunk as a scan reads it: `size()` values (NaN in NULL rows) and
-// their validity (empty: no NULL), decoded into storage with room before the values,
-// so that compressed PLAIN pages decompress straight to their rows instead of into a
-// page buffer copied from (see reader.cpp). Reused from chunk to chunk: its storage
-// is only allocated when a chunk is larger than any before, and never zeroed. The
-// pointers stay valid until it is read into again.
+// their validity (empty: no NULL). Reused from chunk to chunk: its storage is only
+// allocated when a chunk is larger than any before, and never zeroed. The pointers
+// stay valid until it is read into again.
 class DoubleChunk {
  public:
-  [[nodiscard]] const double* values() const { return buffer_.data() + kHeadroom; }
+  [[nodiscard]] const double* values() const { return buffer_.data(); }
   [[nodiscard]] const std::vector<std::uint8_t>& validity() const { return validity_; }
   [[nodiscard]] std::size_t size() const { return rows_; }
 
  private:
   friend class ParquetReader;
-  static constexpr std::size_t kHeadroom = 8;  // doubles: 64 bytes before the values
-  // Room for `rows` values and `tail_bytes` after them (the in-place chunk bytes).
-  std::uint8_t* allocate(std::size_t rows, std::size_t tail_bytes);
-  detail::OverwrittenBuffer<double> buffer_{kHeadroom};
-  std::size_t rows_ = 0;  // values, not counting the headroom
+  // Room for `rows` values.
+  double* allocate(std::size_t rows);
+  detail::OverwrittenBuffer<double> buffer_;
+  std::size_t rows_ = 0;  // values
   std::vector<std::uint8_t> validity_;
 };
 

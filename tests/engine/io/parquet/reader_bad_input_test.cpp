@@ -125,10 +125,9 @@ TEST(BadInput, CraftedFileIsValidToBeginWith) {
   EXPECT_EQ(t.columns[0].as<double>(), (std::vector<double>{1.5, -2.0}));
 }
 
-// ---- compressed PLAIN pages decompressed straight to their rows ----
-// (ChunkDecoder::direct_page: the page's level prefix lands in the bytes before its
-// rows, which are saved and put back; pages whose size does not match the prediction,
-// or whose levels turn out otherwise, take the general path.)
+// ---- compressed PLAIN pages of DOUBLE values, with and without definition levels ----
+// (read both as a Column and as a DoubleChunk: level prefixes of every layout, NULLs,
+// v1 and v2 pages, several pages to a chunk.)
 
 std::string zstd(const std::string& body) {
   std::string out;
@@ -168,7 +167,7 @@ std::string present_run(std::uint32_t n) {
 }
 
 // The file read both ways: as a Column (read_row_group) and as a DoubleChunk, which
-// has headroom, so that even a first page decompresses in place. Returns the values
+// is decoded into storage of its own. Returns the values
 // and validity of each.
 struct ReadBoth {
   std::vector<double> column, chunk;
@@ -205,10 +204,9 @@ void expect_same_doubles(const std::vector<double>& got, const std::vector<doubl
   }
 }
 
-TEST(DirectPages, OptionalV1PagesKeepTheRowsBeforeThem) {
-  // Three pages, 5 + 300 + 7 values, every one present: each later page's level
-  // prefix is decompressed over the last bytes of the page before, which must be
-  // put back. 5 and 7 present levels are bit-packed by rle_encode (the same size as
+TEST(CompressedPages, OptionalV1PagesKeepTheRowsBeforeThem) {
+  // Three pages, 5 + 300 + 7 values, every one present: the rows of each page
+  // follow those of the page before. 5 and 7 present levels are bit-packed by rle_encode (the same size as
   // a run), 300 are one run.
   std::string pages;
   std::vector<double> want;
@@ -230,12 +228,12 @@ TEST(DirectPages, OptionalV1PagesKeepTheRowsBeforeThem) {
   EXPECT_TRUE(got.chunk_valid.empty());
 }
 
-TEST(DirectPages, LevelsLaidOutOtherwiseTakeTheGeneralPath) {
+TEST(CompressedPages, LevelsLaidOutOtherwise) {
   // Both pages have exactly the size of 8 present values behind one RLE run
   // (4 + 2 + 64 bytes), but hold a NULL in row 0:
   //  (a) levels of 10 bytes (bit-packed, then 8 bytes of padding inside their length),
   //      7 values;
-  //  (b) levels of the predicted 2 bytes, bit-packed with a 0 first, 7 values and 8
+  //  (b) levels of 2 bytes, bit-packed with a 0 first, 7 values and 8
   //      bytes after them.
   const std::string packed_null_first = std::string("\x03", 1) + '\xfe';
   const std::vector<double> seven = ramp(-3.0, 7);
@@ -254,9 +252,9 @@ TEST(DirectPages, LevelsLaidOutOtherwiseTakeTheGeneralPath) {
   }
 }
 
-TEST(DirectPages, V2AndRequiredPages) {
+TEST(CompressedPages, V2AndRequiredPages) {
   // A v2 page keeps its levels outside the compressed values; a REQUIRED column has
-  // none: both decompress straight to their rows, first page included.
+  // none.
   const std::vector<double> a = ramp(0.25, 40), b = ramp(99.0, 9);
   std::vector<double> want = a;
   want.insert(want.end(), b.begin(), b.end());
@@ -290,10 +288,7 @@ TEST(DirectPages, V2AndRequiredPages) {
   expect_same_doubles(got1.chunk, want, "required chunk");
 }
 
-// ---- zstd chunks read into the end of their values' storage, decompressed in place ----
-// (ChunkDecoder::decode: chunks of at least four in-place margins, about 525 kB; a page
-// that cannot be decompressed in place takes the general path, and one whose values
-// would overwrite chunk bytes still to be read first moves them out.)
+// ---- large multi-page zstd chunks (over 600 kB) through read_double_chunk ----
 
 std::vector<double> random_doubles(std::size_t n, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -303,10 +298,9 @@ std::vector<double> random_doubles(std::size_t n, std::uint64_t seed) {
   return v;
 }
 
-TEST(InPlacePages, RequiredPagesOfEveryCompressibility) {
-  // A compressible first page before four random ones: the pages after it outgrow
-  // their values by their headers, so the first can no longer decompress in place and
-  // takes the general path; the random ones do; the last is compressible again.
+TEST(LargeZstdChunks, RequiredPagesOfEveryCompressibility) {
+  // A compressible first page before four random (incompressible) ones and a
+  // compressible last one: zstd's compressed and raw blocks.
   std::string pages;
   std::vector<double> want;
   for (const auto& v : {ramp(0.0, 20000), random_doubles(20000, 1), random_doubles(20000, 2),
@@ -323,7 +317,7 @@ TEST(InPlacePages, RequiredPagesOfEveryCompressibility) {
   expect_same_doubles(got.chunk, want, "chunk");
 }
 
-TEST(InPlacePages, OneLargePage) {
+TEST(LargeZstdChunks, OneLargePage) {
   const std::vector<double> want = random_doubles(90000, 5);
   const std::string packed = zstd(bytes_of(want));
   const std::string one = page(data_header(90000, 0, packed.size(), want.size() * 8), packed);
@@ -332,10 +326,9 @@ TEST(InPlacePages, OneLargePage) {
   expect_same_doubles(got.chunk, want, "chunk");
 }
 
-TEST(InPlacePages, OptionalV2PagesCompressedOrNot) {
-  // v2 pages of an OPTIONAL column: their levels precede the compressed values (kept
-  // before the values decompress over them); the uncompressed middle page is read from
-  // the chunk itself, which its values would overwrite: the rest of the chunk moves out.
+TEST(LargeZstdChunks, OptionalV2PagesCompressedOrNot) {
+  // v2 pages of an OPTIONAL column: their levels precede the compressed values; the
+  // middle page is not compressed (is_compressed false).
   const std::vector<std::vector<double>> parts{random_doubles(30000, 6), random_doubles(20000, 7),
                                                random_doubles(30000, 8)};
   std::string v2;
@@ -365,9 +358,8 @@ TEST(InPlacePages, OptionalV2PagesCompressedOrNot) {
   EXPECT_TRUE(got.chunk_valid.empty());
 }
 
-TEST(InPlacePages, OptionalV1PagesWithNulls) {
-  // v1 pages whose level prefix is decompressed over the rows before them; the second
-  // holds NULLs (bit-packed levels: not the predicted layout, the general path).
+TEST(LargeZstdChunks, OptionalV1PagesWithNulls) {
+  // v1 pages of an OPTIONAL column; the second holds NULLs (bit-packed levels).
   std::string pages;
   std::vector<double> want;
   std::vector<std::uint8_t> valid;
