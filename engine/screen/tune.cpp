@@ -356,7 +356,13 @@ Solved solve_search(const TuneSpec& spec, const grammar::RuleFile& f, const Data
 
 TuneResult tune(const TuneSpec& spec, const Dataset& data) {
   grammar::ParseResult parsed = grammar::parse_rule_file(spec.rules_path);
-  if (!parsed.ok()) throw InputError(std::move(parsed.diagnostics), parsed.file.text);
+  if (!parsed.ok()) {
+    // The binding errors of the lines that parsed are reported with the syntax errors.
+    expr::BindOptions bo;
+    bo.overrides = spec.overrides;
+    expr::BindResult bound = expr::bind(parsed, data.columns(), bo);
+    throw InputError(std::move(bound.diagnostics), parsed.file.text);
+  }
   const grammar::RuleFile& f = parsed.file;
   const expr::RuleSet base = bind_at(f, data, spec.overrides);
   std::vector<std::string> names;

@@ -41,7 +41,7 @@ void append_cell(std::string& out, const Column& col, std::size_t row) {
           if (std::isfinite(x)) {
             fmt::format_to(std::back_inserter(out), "{}", x);
           } else {
-            append_number(out, x);
+            append_number(out, static_cast<double>(x));  // NaN and the infinities
           }
         } else if constexpr (std::is_same_v<V, std::vector<double>>) {
           append_number(out, v[row]);
