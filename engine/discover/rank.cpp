@@ -1,5 +1,7 @@
 #include "engine/discover/rank.hpp"
 
+#include "engine/discover/row_order.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -12,42 +14,8 @@ namespace mountscreen::discover {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t kGroup = 16;  // columns read per pass over the dataset
+constexpr std::size_t kAhead = 64;  // rows of prefetch ahead of a random read
 
-
-// The valid rows of v (mask, v and other non-NaN) in the order of v's values: a radix
-// sort on (float key << 32 | row), three 11-bit passes over the float key, then each run
-// of equal float keys sorted by the exact double (the float rounding is monotone, so
-// this is the exact order). `a`, `b`: scratch, reused by the caller.
-void sort_rows(const std::vector<double>& v, const std::vector<double>& other, const RowMask& mask,
-               std::vector<std::uint64_t>& a, std::vector<std::uint64_t>& b, std::vector<std::uint32_t>& order) {
-  a.clear();
-  for (std::size_t i = 0; i < v.size(); ++i) {
-    if ((mask.empty() || mask[i]) && !std::isnan(v[i]) && !std::isnan(other[i])) {
-      const auto f = std::bit_cast<std::uint32_t>(static_cast<float>(v[i] + 0.0));
-      const std::uint32_t key = (f & 0x80000000u) ? ~f : (f | 0x80000000u);
-      a.push_back((std::uint64_t{key} << 32) | i);
-    }
-  }
-  b.resize(a.size());
-  for (int shift = 32; shift < 64; shift += 11) {
-    std::vector<std::uint32_t> count(2049, 0);
-    for (const std::uint64_t x : a) ++count[((x >> shift) & 2047) + 1];
-    if (count[((a.empty() ? 0 : a[0] >> shift) & 2047) + 1] == a.size()) continue;  // one digit: nothing to move
-    for (std::size_t d = 1; d <= 2048; ++d) count[d] += count[d - 1];
-    for (const std::uint64_t x : a) b[count[(x >> shift) & 2047]++] = x;
-    a.swap(b);
-  }
-  order.resize(a.size());
-  for (std::size_t i = 0; i < a.size(); ++i) order[i] = static_cast<std::uint32_t>(a[i]);
-  for (std::size_t i = 0; i < a.size();) {
-    std::size_t j = i + 1;
-    while (j < a.size() && (a[j] >> 32) == (a[i] >> 32)) ++j;
-    if (j - i > 1)
-      std::sort(order.begin() + static_cast<std::ptrdiff_t>(i), order.begin() + static_cast<std::ptrdiff_t>(j),
-                [&](std::uint32_t x, std::uint32_t y) { return v[x] < v[y]; });
-    i = j;
-  }
-}
 
 // Average ranks (1-based; ties share the mean of their ranks) per row, from the order.
 // Floats hold them exactly (k or k + 1/2 for k < 2^23).
@@ -75,6 +43,8 @@ double rank_correlation(const std::vector<double>& v, const std::vector<std::uin
     const double ra = (static_cast<double>(i + 1) + static_cast<double>(j)) / 2.0 - mean;
     double rb_sum = 0, rb2 = 0;
     for (std::size_t k = i; k < j; ++k) {
+      // other_ranks is read in v's order, at random: ask for it early.
+      if (k + kAhead < order.size()) __builtin_prefetch(&other_ranks[order[k + kAhead]]);
       const double rb = static_cast<double>(other_ranks[order[k]]) - mean;
       rb_sum += rb;
       rb2 += rb * rb;

@@ -79,5 +79,6 @@ if(MOUNTSCREEN_BUILD_REPORT)
     LIBS mountscreen_report mountscreen_test_support nlohmann_json::nlohmann_json LABELS report)
 endif()
 
+mountscreen_add_test(discover_row_order_test SOURCES discover/row_order_test.cpp LIBS mountscreen_discover)
 mountscreen_add_test(discover_rank_test SOURCES discover/rank_test.cpp LIBS mountscreen_discover mountscreen_test_support)
 mountscreen_add_test(discover_suggest_test SOURCES discover/suggest_test.cpp LIBS mountscreen_discover mountscreen_test_support)
