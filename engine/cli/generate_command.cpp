@@ -12,6 +12,7 @@
 #include "engine/cli/commands.hpp"
 #include "engine/cli/output_format.hpp"
 #include "engine/generate/generator.hpp"
+#include "engine/io/atomic_file.hpp"
 #include "engine/io/parquet/reader.hpp"
 #include "engine/model/setup_file.hpp"
 
@@ -120,7 +121,7 @@ int run(const GenerateCliOptions& opt) {
   if (out.empty()) out = std::filesystem::path(opt.setup_path).replace_extension(".parquet").string();
   // CSV: the Parquet dataset is generated beside the target, then copied into it.
   const bool csv = table_format(out, "-o") == TableFormat::csv;
-  const std::string dataset = csv ? fmt::format("{}.tmp-{}.parquet", out, ::getpid()) : out;
+  const std::string dataset = csv ? io::intermediate_path(out, "generated.parquet") : out;
 
   if (spec.method == SamplingMethod::sobol && (spec.n & (spec.n - 1)) != 0 && !opt.quiet) {
     std::uint64_t p = 1;

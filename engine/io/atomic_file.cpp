@@ -150,6 +150,10 @@ void AtomicFile::commit() {
   }
 }
 
+std::string intermediate_path(const std::string& target, const std::string& tag) {
+  return fmt::format("{}.tmp-{}-{}-{}", target, host_name(), ::getpid(), tag);
+}
+
 void write_file_atomically(const std::string& path, std::string_view contents) {
   AtomicFile f(path);
   f.write(contents);

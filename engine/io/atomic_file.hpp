@@ -56,6 +56,11 @@ class AtomicFile {
   std::vector<std::string> stale_;
 };
 
+// A name beside `target` for an intermediate file of this process,
+// `<target>.tmp-<host>-<pid>-<tag>`: the next AtomicFile of `target` removes it when
+// this process has died without removing it (as its own temporaries).
+std::string intermediate_path(const std::string& target, const std::string& tag);
+
 // Writes `contents` to `path` through an AtomicFile.
 void write_file_atomically(const std::string& path, std::string_view contents);
 
