@@ -9,6 +9,7 @@
 #include <string>
 
 #include "grammar/print.hpp"
+#include "tests/support/files.hpp"
 
 namespace mountscreen::grammar {
 namespace {
@@ -275,7 +276,8 @@ TEST(ParserLimits, NameTooLong) {
 }
 
 TEST(ParserFile, ReadsAFile) {
-  const auto path = std::filesystem::temp_directory_path() / "mountscreen_parser_test.req";
+  const fixtures::TempDir tmp("parser");
+  const auto path = tmp.path() / "rules.req";
   {
     std::ofstream out(path, std::ios::binary);
     out << "metric VDV\nrequire ea: EA_CG_z <= 60\n";
@@ -288,7 +290,6 @@ TEST(ParserFile, ReadsAFile) {
   ParseLimits limits;
   limits.max_file_bytes = 10;
   EXPECT_EQ(only_error(parse_rule_file(path.string(), limits)).code, "rule-file-too-large");
-  std::filesystem::remove(path);
 }
 
 TEST(ParserFile, UnreadableFile) {
@@ -342,22 +343,26 @@ TEST(ParserDocs, ShippedNewRuleIsQuotedVerbatim) {
   }
 }
 
-// Every input the fuzzer ever crashed on stays here and must parse without crashing.
+// Every input the fuzzer ever crashed on (tests/grammar/crashes/) and every seed it
+// starts from (tests/fuzz/corpus/rules/) must parse without crashing. A missing folder,
+// or no input at all, is a failure: a replay of nothing would pass whatever the parser does.
 TEST(ParserCrashes, ReplayFuzzerFindings) {
-  const auto dir = std::filesystem::path(MOUNTSCREEN_SOURCE_DIR) / "tests" / "grammar" / "crashes";
-  std::size_t n = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    if (!entry.is_regular_file() || entry.path().filename() == "README.md") continue;
-    std::ifstream in(entry.path(), std::ios::binary);
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    const std::string data = buf.str();
-    const ParseResult r = parse_rules(data, entry.path().filename().string());
-    (void)to_sexpr(r.file);
-    (void)render_text(r.diagnostics, r.file.text);
-    ++n;
+  const std::filesystem::path root(MOUNTSCREEN_SOURCE_DIR);
+  std::size_t seeds = 0, findings = 0;
+  for (const auto& [dir, n] : {std::pair{root / "tests" / "fuzz" / "corpus" / "rules", &seeds},
+                               std::pair{root / "tests" / "grammar" / "crashes", &findings}}) {
+    ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir << " is missing";
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+      if (!entry.is_regular_file() || entry.path().filename() == "README.md") continue;
+      const std::string data = fixtures::read_file(entry.path());
+      const ParseResult r = parse_rules(data, entry.path().filename().string());
+      (void)to_sexpr(r.file);
+      (void)render_text(r.diagnostics, r.file.text);
+      ++*n;
+    }
   }
-  SUCCEED() << n << " inputs replayed";
+  EXPECT_GE(seeds, 10u) << "the fuzzer's seed corpus tests/fuzz/corpus/rules/ is (nearly) empty";
+  SUCCEED() << seeds << " seeds and " << findings << " findings replayed";
 }
 
 }  // namespace

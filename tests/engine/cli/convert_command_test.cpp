@@ -26,7 +26,7 @@ nlohmann::json summary_without_layout(const std::string& path) {
 TEST(Convert, ParquetKeepsEveryValueAndRowGroup) {
   // Our reader is checked against DuckDB on the fixtures; here the converted file
   // must summarise like the original (the interop tests ask DuckDB itself).
-  io::test::TempDir dir;
+  fixtures::TempDir dir("io");
   for (const char* name :
        {"flat_rowgroups", "special_values", "hyparquet_v2_multipage", "nulls", "zero_rows"}) {
     for (const char* codec : {"zstd", "snappy", "none"}) {
@@ -46,7 +46,7 @@ TEST(Convert, ParquetKeepsEveryValueAndRowGroup) {
 }
 
 TEST(Convert, RowGroupSizeAndCodecOptions) {
-  io::test::TempDir dir;
+  fixtures::TempDir dir("io");
   const std::string out = dir.file("o.parquet");
   const auto r = fixtures::run_screen({"convert", fixture("flat_rowgroups.parquet"), out,
                                    "--row-group-size", "3000", "--compression", "snappy"});
@@ -61,7 +61,7 @@ TEST(Convert, RowGroupSizeAndCodecOptions) {
 }
 
 TEST(Convert, CsvToParquet) {
-  io::test::TempDir dir;
+  fixtures::TempDir dir("io");
   io::test::write_file(dir.file("in.csv"),
                        "setup,VDV,EA_CG_z\nA,1.5,700\nB,,720\n\"C, new\",NaN,-1\n");
   const auto r = fixtures::run_screen({"convert", dir.file("in.csv"), dir.file("out.parquet")});
@@ -74,7 +74,7 @@ TEST(Convert, CsvToParquet) {
 }
 
 TEST(Convert, BadInputWritesNothing) {
-  io::test::TempDir dir;
+  fixtures::TempDir dir("io");
   io::test::write_file(dir.file("bad.csv"), "a,b\n1\n");
   const auto r = fixtures::run_screen({"convert", dir.file("bad.csv"), dir.file("out.parquet")});
   EXPECT_EQ(r.exit_code, 2);
@@ -91,7 +91,7 @@ TEST(Convert, BadInputWritesNothing) {
 TEST(Convert, CsvOutFollowsTheExtension) {
   // Parquet in, CSV out, some columns in the order asked; read back with the CSV reader
   // (DuckDB reads the same files in tests/interop) and compared with the Parquet reader.
-  io::test::TempDir dir;
+  fixtures::TempDir dir("io");
   const std::string in = fixture("nulls.parquet"), out = dir.file("out.CSV");
   const auto reader = io::parquet::ParquetReader::open(in);
   ASSERT_GE(reader.schema().size(), 2u);
@@ -120,7 +120,7 @@ TEST(Convert, CsvOutFollowsTheExtension) {
 
 TEST(Convert, CsvRoundTripKeepsEveryDouble) {
   // CSV -> CSV: every number written back in the shortest form that reads back the same.
-  io::test::TempDir dir;
+  fixtures::TempDir dir("io");
   io::test::write_file(dir.file("in.csv"), "x,name\n0.1,a\n1e-300,\"b, c\"\n-0.30000000000000004,\n");
   const auto r = fixtures::run_screen({"convert", dir.file("in.csv"), dir.file("out.csv")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -129,7 +129,7 @@ TEST(Convert, CsvRoundTripKeepsEveryDouble) {
 }
 
 TEST(Convert, UnknownExtensionsAndColumnsAreBadInput) {
-  io::test::TempDir dir;
+  fixtures::TempDir dir("io");
   for (const char* name : {"out.txt", "out", "out.parquet.bak"}) {
     const auto r = fixtures::run_screen({"convert", fixture("nulls.parquet"), dir.file(name)});
     EXPECT_EQ(r.exit_code, 2) << name;

@@ -1,8 +1,15 @@
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "tests/support/run.hpp"
@@ -14,9 +21,10 @@ namespace fs = std::filesystem;
 const std::string kNominal = std::string(MOUNTSCREEN_SOURCE_DIR) + "/datasets/nominal.toml";
 
 TEST(GenerateCommand, WritesTheDatasetAndASummary) {
-  const auto dir = fixtures::temp_dir("gen-cli");
+  const fixtures::TempDir tmp("gen-cli");
+  const std::filesystem::path& dir = tmp.path();
   const std::string out = (dir / "d.parquet").string();
-  const auto r = fixtures::run_screen("generate '" + kNominal + "' -n 300 --seed 5 --threads 2 -o '" + out + "'");
+  const auto r = fixtures::run_screen({"generate", kNominal, "-n", "300", "--seed", "5", "--threads", "2", "-o", out});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("300 rows"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("ok"), std::string::npos);
@@ -25,108 +33,105 @@ TEST(GenerateCommand, WritesTheDatasetAndASummary) {
   EXPECT_TRUE(fs::exists(out));
   // The same rows again with one thread, byte for byte.
   const std::string out1 = (dir / "d1.parquet").string();
-  ASSERT_EQ(fixtures::run_screen("generate '" + kNominal + "' -n 300 --seed 5 --threads 1 -q -o '" + out1 + "'").exit_code, 0);
+  ASSERT_EQ(fixtures::run_screen({"generate", kNominal, "-n", "300", "--seed", "5", "--threads", "1", "-q", "-o", out1}).exit_code, 0);
   EXPECT_EQ(fixtures::read_file(out), fixtures::read_file(out1));
   // inspect shows the provenance.
-  const auto i = fixtures::run_screen("inspect '" + out + "'");
+  const auto i = fixtures::run_screen({"inspect", out});
   EXPECT_EQ(i.exit_code, 0);
   EXPECT_NE(i.out.find("mountscreen.seed"), std::string::npos) << i.out;
-  fs::remove_all(dir);
 }
 
 TEST(GenerateCommand, BadOptionsAreExitTwo) {
-  EXPECT_EQ(fixtures::run_screen("generate '" + kNominal + "' --rows 5 -o /tmp/never.parquet").exit_code, 2);
-  EXPECT_EQ(fixtures::run_screen("generate '" + kNominal + "' -n 10 --rows 5:50 -o /tmp/never.parquet").exit_code, 2);
-  EXPECT_EQ(fixtures::run_screen("generate '" + kNominal + "' --method halton").exit_code, 2);
+  EXPECT_EQ(fixtures::run_screen({"generate", kNominal, "--rows", "5", "-o", "/tmp/never.parquet"}).exit_code, 2);
+  EXPECT_EQ(fixtures::run_screen({"generate", kNominal, "-n", "10", "--rows", "5:50", "-o", "/tmp/never.parquet"}).exit_code, 2);
+  EXPECT_EQ(fixtures::run_screen({"generate", kNominal, "--method", "halton"}).exit_code, 2);
   EXPECT_FALSE(fs::exists("/tmp/never.parquet"));
 }
 
 TEST(GenerateCommand, SobolWarnsWhenNIsNotAPowerOfTwo) {
-  const auto dir = fixtures::temp_dir("gen-sobol");
-  const auto r = fixtures::run_screen("generate '" + kNominal + "' -n 100 --method sobol -o '" + (dir / "s.parquet").string() + "'");
+  const fixtures::TempDir tmp("gen-sobol");
+  const std::filesystem::path& dir = tmp.path();
+  const auto r = fixtures::run_screen({"generate", kNominal, "-n", "100", "--method", "sobol", "-o", (dir / "s.parquet").string()});
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.err.find("power of two"), std::string::npos) << r.err;
-  fs::remove_all(dir);
 }
 
-
-// What a batch scheduler or a shell sends to end a run (SIGINT, Ctrl-C, acts the same,
-// but a background job of a script starts with it ignored): the run ends by that
-// signal and leaves no temporary behind.
+// What a batch scheduler or a shell sends to end a run (SIGINT, Ctrl-C, acts the same):
+// the run ends by that signal and leaves no temporary behind.
 class GenerateSignal : public ::testing::TestWithParam<std::pair<const char*, int>> {};
 
 TEST_P(GenerateSignal, LeavesNoPartialFile) {
   const auto [name, number] = GetParam();
-  const auto dir = fixtures::temp_dir(std::string("gen-sig") + name);
+  const fixtures::TempDir tmp(std::string("gen-sig") + name);
+  const std::filesystem::path& dir = tmp.path();
   const std::string out = (dir / "big.parquet").string();
-  // A design far too large to finish; signal it once it is under way. The script
-  // is a file, so that no quoting layer expands its $ variables early.
-  const std::string script = (dir / "interrupt.sh").string();
-  std::ofstream(script) << "'" << MOUNTSCREEN_SCREEN_EXE << "' generate '" << kNominal
-                        << "' -n 50000000 -q -o '" << out << "' &\n"
-                        << "pid=$!\nsleep 1.5\nkill -" << name << " \"$pid\"\n"
-                        << "( sleep 60; kill -KILL \"$pid\" 2>/dev/null ) &\n"
-                        << "wait \"$pid\"\necho $? > '" << (dir / "rc").string() << "'\n";
-  ASSERT_EQ(std::system(("bash '" + script + "' >/dev/null 2>&1").c_str()), 0);
-  // The shell reports a process ended by signal N as 128 + N.
-  EXPECT_EQ(fixtures::read_file(dir / "rc"), std::to_string(128 + number) + "\n");
+  // A design far too large to finish; signal it once it is under way.
+  const pid_t pid = fixtures::spawn_program(MOUNTSCREEN_SCREEN_EXE,
+                                            {"generate", kNominal, "-n", "50000000", "-q", "-o", out},
+                                            (dir / "stdout").string(), (dir / "stderr").string());
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(::kill(pid, number), 0);
+  // Ended by signal N, reported as 128 + N (as a shell reports it).
+  EXPECT_EQ(fixtures::wait_exit_code(pid, std::chrono::seconds(60)), 128 + number)
+      << fixtures::read_file(dir / "stderr");
   std::vector<std::string> left;
   for (const auto& e : fs::directory_iterator(dir)) {
     const auto file = e.path().filename().string();
-    if (file != "rc" && file != "interrupt.sh") left.push_back(file);
+    if (file != "stdout" && file != "stderr") left.push_back(file);
   }
   EXPECT_TRUE(left.empty()) << "left behind: " << (left.empty() ? "" : left.front());
-  fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(TermAndHup, GenerateSignal,
-                         ::testing::Values(std::pair{"TERM", 15}, std::pair{"HUP", 1}),
+                         ::testing::Values(std::pair{"TERM", SIGTERM}, std::pair{"HUP", SIGHUP}),
                          [](const auto& p) { return std::string(p.param.first); });
 
 TEST(GenerateCommand, AKilledRunsTemporaryIsRemovedByTheNextWrite) {
-  const auto dir = fixtures::temp_dir("gen-kill9");
+  const fixtures::TempDir tmp("gen-kill9");
+  const std::filesystem::path& dir = tmp.path();
+  const fixtures::TempDir logs("gen-kill9-logs");  // the killed run's stdout and stderr
   const std::string out = (dir / "big.parquet").string();
-  const std::string script = (dir / "kill.sh").string();
-  std::ofstream(script) << "'" << MOUNTSCREEN_SCREEN_EXE << "' generate '" << kNominal
-                        << "' -n 50000000 -q -o '" << out << "' &\n"
-                        << "pid=$!\nsleep 1.5\nkill -KILL \"$pid\"\nwait \"$pid\" || true\n";
-  ASSERT_EQ(std::system(("bash '" + script + "' >/dev/null 2>&1").c_str()), 0);
+  const pid_t pid = fixtures::spawn_program(MOUNTSCREEN_SCREEN_EXE,
+                                            {"generate", kNominal, "-n", "50000000", "-q", "-o", out},
+                                            logs.file("stdout"), logs.file("stderr"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  EXPECT_EQ(fixtures::wait_exit_code(pid, std::chrono::seconds(60)), 128 + SIGKILL);
   std::size_t temporaries = 0;
   for (const auto& e : fs::directory_iterator(dir))
     temporaries += e.path().filename().string().rfind("big.parquet.tmp-", 0) == 0;
   ASSERT_EQ(temporaries, 1U) << "the premise: kill -9 leaves the temporary";
-  const auto r = fixtures::run_screen("generate '" + kNominal + "' -n 200 -q -o '" + out + "'");
+  const auto r = fixtures::run_screen({"generate", kNominal, "-n", "200", "-q", "-o", out});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
   std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"big.parquet", "kill.sh"}));
-  fs::remove_all(dir);
+  EXPECT_EQ(names, (std::vector<std::string>{"big.parquet"}));
 }
 
 TEST(GenerateCommand, TheOutputFormatFollowsTheExtension) {
-  const auto dir = fixtures::temp_dir("gen-csv");
+  const fixtures::TempDir tmp("gen-csv");
+  const std::filesystem::path& dir = tmp.path();
   const std::string pq = (dir / "d.parquet").string(), csv = (dir / "d.csv").string();
-  ASSERT_EQ(fixtures::run_screen("generate '" + kNominal + "' -n 40 -q -o '" + pq + "'").exit_code, 0);
-  const auto r = fixtures::run_screen("generate '" + kNominal + "' -n 40 --threads 1 -o '" + csv + "'");
+  ASSERT_EQ(fixtures::run_screen({"generate", kNominal, "-n", "40", "-q", "-o", pq}).exit_code, 0);
+  const auto r = fixtures::run_screen({"generate", kNominal, "-n", "40", "--threads", "1", "-o", csv});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("; 1 thread)"), std::string::npos) << r.out;
   // The CSV holds what the Parquet file holds: `screen convert` of the Parquet file to
   // CSV (a path checked against DuckDB in tests/interop) gives the same bytes.
   const std::string converted = (dir / "c.csv").string();
-  ASSERT_EQ(fixtures::run_screen("convert '" + pq + "' '" + converted + "'").exit_code, 0);
+  ASSERT_EQ(fixtures::run_screen({"convert", pq, converted}).exit_code, 0);
   const std::string text = fixtures::read_file(csv);
   EXPECT_EQ(text, fixtures::read_file(converted));
   EXPECT_EQ(text.rfind("id,engine_kx,", 0), 0u) << text.substr(0, 40);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 41);
   // Neither .parquet nor .csv: exit 2 before any work, nothing written.
-  const auto bad = fixtures::run_screen("generate '" + kNominal + "' -n 40 -q -o '" + (dir / "d.txt").string() + "'");
+  const auto bad = fixtures::run_screen({"generate", kNominal, "-n", "40", "-q", "-o", (dir / "d.txt").string()});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("error[unknown-output-format]"), std::string::npos) << bad.err;
   std::size_t files = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
   EXPECT_EQ(files, 3u);  // d.parquet, d.csv, c.csv: no temporary left over
-  fs::remove_all(dir);
 }
 
 }  // namespace

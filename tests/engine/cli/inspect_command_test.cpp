@@ -31,7 +31,7 @@ TEST(Inspect, TextShowsSchemaLayoutAndMetadata) {
 }
 
 TEST(Inspect, CsvInput) {
-  io::test::TempDir dir;
+  fixtures::TempDir dir("io");
   io::test::write_file(dir.file("a.csv"), "x;y\n1;a\n2;\n");
   const auto r = fixtures::run_screen({"inspect", "--json", dir.file("a.csv")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -42,7 +42,7 @@ TEST(Inspect, CsvInput) {
 }
 
 TEST(Inspect, BadInputExitsTwoWithADiagnostic) {
-  io::test::TempDir dir;
+  fixtures::TempDir dir("io");
   std::string bytes = io::test::read_file(fixture("one_row.parquet"));
   const std::uint32_t huge = 0x7fffffff;
   std::memcpy(bytes.data() + bytes.size() - 8, &huge, 4);

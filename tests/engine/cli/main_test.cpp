@@ -4,7 +4,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <sstream>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "tests/support/run.hpp"
 
@@ -15,7 +18,7 @@ const char* const kSubcommands[] = {"analyze",  "run",    "compare", "tune",   "
                                     "generate", "schema", "inspect", "convert"};
 
 TEST(Main, HelpListsEverySubcommand) {
-  const RunResult r = run_screen("--help");
+  const RunResult r = run_screen({"--help"});
   EXPECT_EQ(r.exit_code, 0);
   for (const char* name : kSubcommands) {
     EXPECT_NE(r.out.find(std::string("\n  ") + name + " "), std::string::npos) << name;
@@ -24,7 +27,7 @@ TEST(Main, HelpListsEverySubcommand) {
 
 TEST(Main, EverySubcommandIsBuiltWhenNamed) {
   for (const char* name : kSubcommands) {
-    const RunResult r = run_screen(std::string(name) + " --help");
+    const RunResult r = run_screen({std::string(name), "--help"});
     EXPECT_EQ(r.exit_code, 0) << name;
     EXPECT_NE(r.out.find(std::string("Usage: ") + name + " "), std::string::npos)
         << name << ": " << r.out;
@@ -33,10 +36,10 @@ TEST(Main, EverySubcommandIsBuiltWhenNamed) {
 
 TEST(Main, AnythingElseFirstIsTheRunSubcommand) {
   // `run` needs its two positionals: the short form reports run's own usage error.
-  const RunResult r = run_screen("rules.req");
+  const RunResult r = run_screen({"rules.req"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("data is required"), std::string::npos) << r.err;
-  const RunResult none = run_screen("");
+  const RunResult none = run_screen({});
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_NE(none.err.find("A subcommand is required"), std::string::npos) << none.err;
 }
@@ -46,7 +49,11 @@ TEST(Main, MisspeltCommandsAreNamedWithTheClosestOne) {
                                      std::pair{"generat datasets/nominal.toml", "generate"},
                                      std::pair{"comapre a.req b.req d.parquet", "compare"},
                                      std::pair{"inspcet", "inspect"}}) {
-    const RunResult r = run_screen(typed);
+    // The typed words, split at spaces as a shell would.
+    std::vector<std::string> words;
+    std::istringstream in(typed);
+    for (std::string w; in >> w;) words.push_back(w);
+    const RunResult r = run_screen(words);
     EXPECT_EQ(r.exit_code, 2) << typed;
     const std::string word = std::string(typed).substr(0, std::string(typed).find(' '));
     EXPECT_NE(r.err.find("error[unknown-command]: unknown command '" + word + "'; did you mean '" +
@@ -56,32 +63,32 @@ TEST(Main, MisspeltCommandsAreNamedWithTheClosestOne) {
     EXPECT_EQ(r.err.find("parquet"), std::string::npos) << r.err;
   }
   // Nothing close: no suggestion, the list of commands.
-  const RunResult far = run_screen("frobnicate");
+  const RunResult far = run_screen({"frobnicate"});
   EXPECT_EQ(far.exit_code, 2);
   EXPECT_NE(far.err.find("unknown command 'frobnicate'\n"), std::string::npos) << far.err;
   EXPECT_NE(far.err.find("analyze, run, compare"), std::string::npos) << far.err;
   // A bare word that is an existing file is a rule file, as before.
-  const auto dir = temp_dir("main-rules");
+  const fixtures::TempDir tmp("main-rules");
+  const std::filesystem::path& dir = tmp.path();
   const std::string cwd = std::filesystem::current_path().string();
   std::filesystem::current_path(dir);
   write_text(dir.string(), "myrules", "require a: VDV < 1\n");
-  const RunResult file = run_screen("myrules");
+  const RunResult file = run_screen({"myrules"});
   std::filesystem::current_path(cwd);
   EXPECT_EQ(file.exit_code, 2);
   EXPECT_NE(file.err.find("data is required"), std::string::npos) << file.err;
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Main, HelpPrintsTheHelp) {
-  const RunResult all = run_screen("help");
+  const RunResult all = run_screen({"help"});
   EXPECT_EQ(all.exit_code, 0) << all.err;
   for (const char* name : kSubcommands) {
     EXPECT_NE(all.out.find(std::string("\n  ") + name + " "), std::string::npos) << name;
   }
-  const RunResult one = run_screen("help analyze");
+  const RunResult one = run_screen({"help", "analyze"});
   EXPECT_EQ(one.exit_code, 0) << one.err;
   EXPECT_NE(one.out.find("Usage: analyze "), std::string::npos) << one.out;
-  const RunResult typo = run_screen("help analyse");
+  const RunResult typo = run_screen({"help", "analyse"});
   EXPECT_EQ(typo.exit_code, 2);
   EXPECT_NE(typo.err.find("did you mean 'analyze'?"), std::string::npos) << typo.err;
 }

@@ -26,15 +26,15 @@ constexpr const char* kRules =
     "require chain: 0 <= EA_CG_z <= z\n";
 
 struct OneSetup : ::testing::Test {
-  std::filesystem::path dir = fixtures::temp_dir("one-setup");
+  const fixtures::TempDir tmp{"one-setup"};
+  const std::filesystem::path& dir = tmp.path();
   std::string rules = fixtures::write_text(dir.string(), "r.req", kRules);
-  nlohmann::json q = nlohmann::json::parse(run_screen("analyze --json '" + kNominal + "'").out);
-  ~OneSetup() override { std::filesystem::remove_all(dir); }
+  nlohmann::json q = nlohmann::json::parse(run_screen({"analyze", "--json", kNominal}).out);
   double v(const char* name) const { return q.at(name).get<double>(); }
 };
 
 TEST_F(OneSetup, EveryRequirementWithItsMargin) {
-  const auto r = run_screen("'" + rules + "' '" + kNominal + "' --format json");
+  const auto r = run_screen({rules, kNominal, "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["metric"]["name"], "VDV");
@@ -71,16 +71,16 @@ TEST_F(OneSetup, EveryRequirementWithItsMargin) {
   EXPECT_FALSE(all);  // `neg` fails: the rule set excludes the nominal setup
 
   // check gives the same judgement; --set changes a param.
-  const auto c = run_screen("check '" + rules + "' '" + kNominal + "' --format json");
+  const auto c = run_screen({"check", rules, kNominal, "--format", "json"});
   ASSERT_EQ(c.exit_code, 0) << c.err;
   EXPECT_EQ(nlohmann::json::parse(c.out), j);
-  const auto s = run_screen("'" + rules + "' '" + kNominal + "' --format json --set z=10");
+  const auto s = run_screen({rules, kNominal, "--format", "json", "--set", "z=10"});
   ASSERT_EQ(s.exit_code, 0) << s.err;
   EXPECT_NEAR(nlohmann::json::parse(s.out)["requirements"][0]["margin"].get<double>(), 10 - ea, 1e-12);
 }
 
 TEST_F(OneSetup, TextNamesPassAndFail) {
-  const auto r = run_screen("'" + rules + "' '" + kNominal + "'");
+  const auto r = run_screen({rules, kNominal});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("  le                   pass"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("  neg                  FAIL"), std::string::npos) << r.out;
@@ -90,20 +90,20 @@ TEST_F(OneSetup, TextNamesPassAndFail) {
 
 TEST_F(OneSetup, MistakesAreDiagnosticsNotParquetErrors) {
   const auto bad = fixtures::write_text(dir.string(), "bad.req", "require a: EA_CG_zz <= 1\n");
-  const auto r = run_screen("'" + bad + "' '" + kNominal + "'");
+  const auto r = run_screen({bad, kNominal});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bad.req:1:12: error[unknown-name]"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("did you mean 'EA_CG_z'?"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("parquet"), std::string::npos) << r.err;
   // Options that need a dataset.
-  const auto e = run_screen("'" + rules + "' '" + kNominal + "' --explain '" + (dir / "w.csv").string() + "'");
+  const auto e = run_screen({rules, kNominal, "--explain", (dir / "w.csv").string()});
   EXPECT_EQ(e.exit_code, 2);
   EXPECT_NE(e.err.find("error[needs-dataset]: --explain needs a dataset"), std::string::npos) << e.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "w.csv"));
-  const auto c = run_screen("compare '" + rules + "' '" + rules + "' '" + kNominal + "'");
+  const auto c = run_screen({"compare", rules, rules, kNominal});
   EXPECT_EQ(c.exit_code, 2);
   EXPECT_NE(c.err.find("error[needs-dataset]: compare needs a dataset"), std::string::npos) << c.err;
-  const auto missing = run_screen("'" + rules + "' '" + (dir / "none.toml").string() + "'");
+  const auto missing = run_screen({rules, (dir / "none.toml").string()});
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("setup-unreadable"), std::string::npos) << missing.err;
 }

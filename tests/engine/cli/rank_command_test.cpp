@@ -12,19 +12,18 @@ namespace fs = std::filesystem;
 using fixtures::run_screen;
 
 struct Dir {
-  fs::path path = fixtures::temp_dir("rank-cli");
-  ~Dir() { fs::remove_all(path); }
+  const fixtures::TempDir tmp{"rank-cli"};
+  const fs::path& path = tmp.path();
   std::string file(const std::string& name, const std::string& text) const {
     return fixtures::write_text(path.string(), name, text);
   }
-  std::string q(const std::string& name) const { return fixtures::shell_quote((path / name).string()); }
 };
 
 // A generated dataset (the shipped rules bind to it) in `d`.
 std::string generated(const Dir& d, int rows) {
   const std::string src = MOUNTSCREEN_SOURCE_DIR;
   const std::string data = (d.path / "d.parquet").string();
-  const auto r = run_screen("generate '" + src + "/datasets/nominal.toml' -n " + std::to_string(rows) + " -q -o '" + data + "'");
+  const auto r = run_screen({"generate", src + "/datasets/nominal.toml", "-n", std::to_string(rows), "-q", "-o", data});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return data;
 }
@@ -33,7 +32,7 @@ TEST(RankCommand, JsonEntriesHaveTheDocumentedShapeAndMatchScreeningTheirRule) {
   Dir d;
   const std::string data = generated(d, 1500);
   const std::string bench = std::string(MOUNTSCREEN_SOURCE_DIR) + "/rules/benchmark.req";
-  const auto r = run_screen("rank '" + data + "' --match-included '" + bench + "' --format json --top 5");
+  const auto r = run_screen({"rank", data, "--match-included", bench, "--format", "json", "--top", "5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["columns"].size(), 5u);
@@ -49,7 +48,7 @@ TEST(RankCommand, JsonEntriesHaveTheDocumentedShapeAndMatchScreeningTheirRule) {
   std::snprintf(buf, sizeof buf, "%.17g", top["threshold"].get<double>());
   const auto rule = d.file("top.req", "require top: " + top["column"].get<std::string>() + " " +
                                           top["direction"].get<std::string>() + " " + buf + "\n");
-  const auto s = run_screen("'" + rule + "' '" + data + "' --limit-from '" + bench + "' --format json");
+  const auto s = run_screen({rule, data, "--limit-from", bench, "--format", "json"});
   ASSERT_EQ(s.exit_code, 0) << s.err;
   const auto sj = nlohmann::json::parse(s.out);
   EXPECT_EQ(sj["n_included"], top["n_included"]);
@@ -57,7 +56,7 @@ TEST(RankCommand, JsonEntriesHaveTheDocumentedShapeAndMatchScreeningTheirRule) {
   EXPECT_EQ(sj["limit"]["RPI"], top["limit"]["RPI"]);
   EXPECT_EQ(sj["limit"]["value"], j["limit"]["value"]);
   // Symmetric Gamma entries are one entry with a twin.
-  const auto all = nlohmann::json::parse(run_screen("rank '" + data + "' --fraction 0.5 --format json --top 1000").out);
+  const auto all = nlohmann::json::parse(run_screen({"rank", data, "--fraction", "0.5", "--format", "json", "--top", "1000"}).out);
   bool twin = false;
   for (const auto& e : all["columns"]) twin = twin || !e["twins"].empty();
   EXPECT_TRUE(twin);
@@ -66,21 +65,21 @@ TEST(RankCommand, JsonEntriesHaveTheDocumentedShapeAndMatchScreeningTheirRule) {
 TEST(RankCommand, BadInputIsExitTwoWithACode) {
   Dir d;
   const auto csv = d.file("only.csv", "id,VDV\n0,1\n1,2\n2,3\n");
-  auto r = run_screen("rank " + d.q("only.csv") + " --included 1");
+  auto r = run_screen({"rank", (d.path / "only.csv").string(), "--included", "1"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("error[discover-no-column]"), std::string::npos) << r.err;
   d.file("two.csv", "id,a,VDV\n0,1,1\n1,2,2\n2,3,3\n");
-  r = run_screen("rank " + d.q("two.csv") + " --included 3");
+  r = run_screen({"rank", (d.path / "two.csv").string(), "--included", "3"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("error[discover-inclusion]"), std::string::npos) << r.err;
-  EXPECT_EQ(run_screen("rank " + d.q("two.csv") + " --included 0").exit_code, 2);
-  EXPECT_EQ(run_screen("rank " + d.q("two.csv") + " --included 2").exit_code, 0);
+  EXPECT_EQ(run_screen({"rank", (d.path / "two.csv").string(), "--included", "0"}).exit_code, 2);
+  EXPECT_EQ(run_screen({"rank", (d.path / "two.csv").string(), "--included", "2"}).exit_code, 0);
   d.file("nan.csv", "id,a,VDV\n0,1,\n1,2,\n2,3,\n");
-  r = run_screen("rank " + d.q("nan.csv") + " --included 1");
+  r = run_screen({"rank", (d.path / "nan.csv").string(), "--included", "1"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("error[discover-no-valid-row]"), std::string::npos) << r.err;
   const auto bad = d.file("bad.req", "require x: nosuch <= 1\n");
-  r = run_screen("rank " + d.q("two.csv") + " --match-included '" + bad + "'");
+  r = run_screen({"rank", (d.path / "two.csv").string(), "--match-included", bad});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bad.req:1:12: error[unknown-name]"), std::string::npos) << r.err;
 }

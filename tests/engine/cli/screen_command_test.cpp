@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "engine/io/csv/csv_reader.hpp"
 #include "engine/io/parquet/reader.hpp"
@@ -24,8 +26,8 @@ std::string fmt_double(double v) {
 const std::string kData = std::string(MOUNTSCREEN_TEST_DATA_DIR) + "/parquet/mc_like_small.parquet";
 
 struct Dir {
-  fs::path path = fixtures::temp_dir("screen-cli");
-  ~Dir() { fs::remove_all(path); }
+  fixtures::TempDir tmp{"screen-cli"};
+  const fs::path& path = tmp.path();
   std::string file(const std::string& name, const std::string& text) const {
     const std::string p = (path / name).string();
     std::ofstream(p) << text;
@@ -36,7 +38,7 @@ struct Dir {
 TEST(ScreenCommand, JsonReportHasTheCountsAndThresholds) {
   Dir d;
   const auto rules = d.file("line.req", "param q = 95.7\nrequire line: EA_CG_z <= 1250 * Gamma[5][1][5] + q\n");
-  const auto r = run_screen("'" + rules + "' '" + kData + "' --format json --limit 4.5");
+  const auto r = run_screen({rules, kData, "--format", "json", "--limit", "4.5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const auto& s = j;
@@ -57,8 +59,8 @@ TEST(ScreenCommand, JsonReportHasTheCountsAndThresholds) {
 TEST(ScreenCommand, SetOverridesAParamAndRunIsTheSameCommand) {
   Dir d;
   const auto rules = d.file("line.req", "param q = 0\nrequire line: EA_CG_z <= 1250 * Gamma[5][1][5] + q\n");
-  const auto a = run_screen("'" + rules + "' '" + kData + "' --set q=95.7 --format json");
-  const auto b = run_screen("run '" + rules + "' '" + kData + "' --set q=95.7 --format json");
+  const auto a = run_screen({rules, kData, "--set", "q=95.7", "--format", "json"});
+  const auto b = run_screen({"run", rules, kData, "--set", "q=95.7", "--format", "json"});
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_EQ(a.out, b.out);
   EXPECT_EQ(nlohmann::json::parse(a.out)["n_included"], 1525);
@@ -67,15 +69,15 @@ TEST(ScreenCommand, SetOverridesAParamAndRunIsTheSameCommand) {
 TEST(ScreenCommand, BadRulesAreExitTwoWithPositionedDiagnostics) {
   Dir d;
   const auto rules = d.file("bad.req", "param q = 1\n\nrequire line: EA_CG_z <= Gama[5][1][5] + q\n");
-  const auto r = run_screen("'" + rules + "' '" + kData + "'");
+  const auto r = run_screen({rules, kData});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bad.req:3:26: error[unknown-name]"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("did you mean 'Gamma'?"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("^~~~"), std::string::npos) << r.err;
-  EXPECT_EQ(run_screen("'" + rules + "' /nonexistent.parquet").exit_code, 2);
+  EXPECT_EQ(run_screen({rules, "/nonexistent.parquet"}).exit_code, 2);
   const auto good = d.file("good.req", "require a: EA_CG_z < 1\n");
-  EXPECT_EQ(run_screen("'" + good + "' '" + kData + "' --set zz=1").exit_code, 2);
-  EXPECT_EQ(run_screen("'" + good + "' '" + kData + "' --set q").exit_code, 2);
+  EXPECT_EQ(run_screen({good, kData, "--set", "zz=1"}).exit_code, 2);
+  EXPECT_EQ(run_screen({good, kData, "--set", "q"}).exit_code, 2);
 }
 
 TEST(ScreenCommand, ScatterColumnsAreCheckedAgainstTheDatasetBeforeScreening) {
@@ -84,8 +86,7 @@ TEST(ScreenCommand, ScatterColumnsAreCheckedAgainstTheDatasetBeforeScreening) {
   // dataset is opened), so its error is the one reported and nothing is written.
   const auto bad_rules = d.file("bad.req", "require a: EA_CG_z <= Gama[5][1][5]\n");
   const std::string html = (d.path / "out.html").string(), why = (d.path / "why.csv").string();
-  const auto r = run_screen("'" + bad_rules + "' '" + kData + "' --report '" + html + "' --explain '" + why +
-                            "' --scatter 'EA_CG_z,VDV' --scatter 'Gama_5_1_5,EA_CG_z'");
+  const auto r = run_screen({bad_rules, kData, "--report", html, "--explain", why, "--scatter", "EA_CG_z,VDV", "--scatter", "Gama_5_1_5,EA_CG_z"});
   EXPECT_EQ(r.exit_code, 2);
   // Positioned in the command line: line 2 = the second --scatter, column 11 = after "--scatter ".
   EXPECT_NE(r.err.find("command line:2:11: error[report-unknown-column]: no column 'Gama_5_1_5' in " + kData),
@@ -99,7 +100,7 @@ TEST(ScreenCommand, ScatterColumnsAreCheckedAgainstTheDatasetBeforeScreening) {
 
   const auto good = d.file("good.req", "require line: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\n");
   // Both names wrong, in the rule language's spelling: both reported, each suggested as typed.
-  const auto two = run_screen("'" + good + "' '" + kData + "' --report '" + html + "' --scatter 'Gama[5][1][5],EA_CG_zz'");
+  const auto two = run_screen({good, kData, "--report", html, "--scatter", "Gama[5][1][5],EA_CG_zz"});
   EXPECT_EQ(two.exit_code, 2);
   EXPECT_NE(two.err.find("command line:1:11: error[report-unknown-column]: no column 'Gama[5][1][5]'"), std::string::npos)
       << two.err;
@@ -109,23 +110,29 @@ TEST(ScreenCommand, ScatterColumnsAreCheckedAgainstTheDatasetBeforeScreening) {
   EXPECT_NE(two.err.find("did you mean 'EA_CG_z'?"), std::string::npos) << two.err;
   // Not X,Y.
   for (const char* bad : {"EA_CG_z", "a,b,c", ",EA_CG_z", "EA_CG_z, "}) {
-    const auto m = run_screen("'" + good + "' '" + kData + "' --report '" + html + "' --scatter '" + bad + "'");
+    const auto m = run_screen({good, kData, "--report", html, "--scatter", bad});
     EXPECT_EQ(m.exit_code, 2) << bad;
     EXPECT_NE(m.err.find("command line:1:11: error[bad-scatter]"), std::string::npos) << bad << ": " << m.err;
   }
   EXPECT_FALSE(fs::exists(html));
   // Every spelling of the same column is accepted, blanks around the names too.
-  const auto ok = run_screen("'" + good + "' '" + kData + "' --report '" + html +
-                             "' --scatter ' Gamma[5][1][5] , EA_CG_z' --scatter 'Gamma_RY_TX_RY,VDV'");
+  const auto ok = run_screen({good, kData, "--report", html, "--scatter", " Gamma[5][1][5] , EA_CG_z", "--scatter", "Gamma_RY_TX_RY,VDV"});
+#if MOUNTSCREEN_HAVE_REPORT
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_TRUE(fs::exists(html));
+#else
+  // Configured with MOUNTSCREEN_BUILD_REPORT=OFF: the report's stand-in stops the run.
+  EXPECT_EQ(ok.exit_code, 2) << ok.err;
+  EXPECT_NE(ok.err.find("error[report-not-built]"), std::string::npos) << ok.err;
+  EXPECT_FALSE(fs::exists(html));
+#endif
 }
 
 TEST(ScreenCommand, ExplainWritesOneRowPerSetup) {
   Dir d;
   const auto rules = d.file("two.req", "require ea: EA_CG_z <= 500\nrequire g: Gamma[1][1][1] < 0.3\n");
   const std::string out = (d.path / "why.parquet").string();
-  const auto r = run_screen("'" + rules + "' '" + kData + "' --explain '" + out + "' --format json");
+  const auto r = run_screen({rules, kData, "--explain", out, "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const auto reader = io::parquet::ParquetReader::open(out);
@@ -152,7 +159,7 @@ TEST(ScreenCommand, ExplainSaysWhyWithTheMetricAndBothThresholds) {
   Dir d;
   const auto rules = d.file("line.req", "require line: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\n");
   const std::string out = (d.path / "why.csv").string();
-  const auto r = run_screen("'" + rules + "' '" + kData + "' --limit 4.5 --explain '" + out + "' --format json");
+  const auto r = run_screen({rules, kData, "--limit", "4.5", "--explain", out, "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const double t_star = j["switch_over"]["value"].get<double>();
@@ -192,7 +199,7 @@ TEST(CompareCommand, ExplainWritesOneColumnGroupPerRuleSet) {
   const auto a = d.file("a.req", "require ea: EA_CG_z <= 400\n");
   const auto b = d.file("b.req", "require line: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\nrequire g: Gamma[1][1][1] < 0.3\n");
   const std::string out = (d.path / "why.parquet").string();
-  const auto r = run_screen("compare '" + a + "' '" + b + "' '" + kData + "' --explain '" + out + "' --format json");
+  const auto r = run_screen({"compare", a, b, kData, "--explain", out, "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const auto reader = io::parquet::ParquetReader::open(out);
@@ -217,38 +224,40 @@ TEST(CompareCommand, SetOneRuleFilesParamOrEveryFileThatDeclaresIt) {
   Dir d;
   const auto a = d.file("a.req", "param q = 0\nrequire line: EA_CG_z <= 1250 * Gamma[5][1][5] + q\n");
   const auto b = d.file("b.req", "param q = 0\nparam z = 400\nrequire ea: EA_CG_z <= z + q\n");
-  auto params = [&](const std::string& sets) {
-    const auto r = run_screen("compare '" + a + "' '" + b + "' '" + kData + "' --format json " + sets);
-    EXPECT_EQ(r.exit_code, 0) << sets << ": " << r.err;
+  auto params = [&](const std::vector<std::string>& sets) {
+    std::vector<std::string> args{"compare", a, b, kData, "--format", "json"};
+    args.insert(args.end(), sets.begin(), sets.end());
+    const auto r = run_screen(args);
+    EXPECT_EQ(r.exit_code, 0) << sets.back() << ": " << r.err;
     const auto j = nlohmann::json::parse(r.out.empty() ? "{}" : r.out);
     return std::pair{j["rule_sets"][0]["params"], j["rule_sets"][1]["params"]};
   };
   // FILE as given, by file name, or by file name without .req.
   for (const std::string& file : {a, std::string("a.req"), std::string("a")}) {
-    const auto [pa, pb] = params("--set '" + file + ":q=95.7'");
+    const auto [pa, pb] = params({"--set", file + ":q=95.7"});
     EXPECT_EQ(pa["q"], 95.7) << file;
     EXPECT_EQ(pb["q"], 0.0) << file;
   }
   // Plain: every file that declares it; the qualified value wins for its file.
-  const auto [pa, pb] = params("--set q=1 --set b:q=2");
+  const auto [pa, pb] = params({"--set", "q=1", "--set", "b:q=2"});
   EXPECT_EQ(pa["q"], 1.0);
   EXPECT_EQ(pb["q"], 2.0);
   // Declared by one file only: set there, no error for the other.
-  const auto [za, zb] = params("--set z=300");
+  const auto [za, zb] = params({"--set", "z=300"});
   EXPECT_FALSE(za.contains("z"));
   EXPECT_EQ(zb["z"], 300.0);
   // a.req:q=95.7 includes what a single screen with --set q=95.7 includes (1525, DuckDB).
-  const auto r = run_screen("compare '" + a + "' '" + b + "' '" + kData + "' --format json --set a:q=95.7");
+  const auto r = run_screen({"compare", a, b, kData, "--format", "json", "--set", "a:q=95.7"});
   EXPECT_EQ(nlohmann::json::parse(r.out)["rule_sets"][0]["n_included"], 1525);
   // Errors: declared by none; a FILE that is none of the rule files; a param FILE lacks.
-  const auto none = run_screen("compare '" + a + "' '" + b + "' '" + kData + "' --set zz=1");
+  const auto none = run_screen({"compare", a, b, kData, "--set", "zz=1"});
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_NE(none.err.find("error[unknown-param]"), std::string::npos) << none.err;
-  const auto nofile = run_screen("compare '" + a + "' '" + b + "' '" + kData + "' --set c.req:q=1");
+  const auto nofile = run_screen({"compare", a, b, kData, "--set", "c.req:q=1"});
   EXPECT_EQ(nofile.exit_code, 2);
   EXPECT_NE(nofile.err.find("error[bad-set]: --set 'c.req:q=1': 'c.req' is none of the rule files"), std::string::npos)
       << nofile.err;
-  const auto lacks = run_screen("compare '" + a + "' '" + b + "' '" + kData + "' --set a:z=1");
+  const auto lacks = run_screen({"compare", a, b, kData, "--set", "a:z=1"});
   EXPECT_EQ(lacks.exit_code, 2);
   EXPECT_NE(lacks.err.find("a.req: error[unknown-param]"), std::string::npos) << lacks.err;
 }
@@ -257,14 +266,14 @@ TEST(CompareCommand, SharesOneLimitAcrossRuleSets) {
   Dir d;
   const auto a = d.file("a.req", "require ea: EA_CG_z <= 400\n");
   const auto b = d.file("b.req", "require line: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\n");
-  const auto r = run_screen("compare '" + a + "' '" + b + "' '" + kData + "' --format json");
+  const auto r = run_screen({"compare", a, b, kData, "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["rule_sets"].size(), 2u);
   // Default: the 95th percentile over what the first rule set includes.
-  const auto sa = run_screen("'" + a + "' '" + kData + "' --format json");
+  const auto sa = run_screen({a, kData, "--format", "json"});
   EXPECT_EQ(j["limit"]["value"], nlohmann::json::parse(sa.out)["limit"]["value"]);
-  const auto t = run_screen("compare '" + a + "' '" + b + "' '" + kData + "'");
+  const auto t = run_screen({"compare", a, b, kData});
   EXPECT_NE(t.out.find("limit requirement index"), std::string::npos) << t.out;
   EXPECT_NE(t.out.find("switch-over req. index"), std::string::npos);
 }
@@ -273,40 +282,39 @@ TEST(TuneCommand, IncludedAndMatchGoalsAreMetExactly) {
   Dir d;
   const auto rules = d.file("line.req", "param m = 1250\nparam q = 0\nrequire line: EA_CG_z <= m * Gamma[5][1][5] + q\n");
   const auto ref = d.file("ref.req", "require ea: EA_CG_z <= 400\n");
-  const auto t = run_screen("tune '" + rules + "' '" + kData + "' --param q --included 1000 --format json");
+  const auto t = run_screen({"tune", rules, kData, "--param", "q", "--included", "1000", "--format", "json"});
   ASSERT_EQ(t.exit_code, 0) << t.err;
   const double q = nlohmann::json::parse(t.out)["best"]["params"]["q"].get<double>();
   // Independent check: screening with that q includes exactly 1000 setups.
-  const auto s = run_screen("'" + rules + "' '" + kData + "' --set q=" + fmt_double(q) + " --format json");
+  const auto s = run_screen({rules, kData, "--set", "q=" + fmt_double(q), "--format", "json"});
   EXPECT_EQ(nlohmann::json::parse(s.out)["n_included"], 1000);
 
-  const auto m = run_screen("tune '" + rules + "' '" + kData + "' --param q --match-switchover '" + ref + "' --format json");
+  const auto m = run_screen({"tune", rules, kData, "--param", "q", "--match-switchover", ref, "--format", "json"});
   ASSERT_EQ(m.exit_code, 0) << m.err;
   const auto mj = nlohmann::json::parse(m.out);
-  const auto refj = nlohmann::json::parse(run_screen("'" + ref + "' '" + kData + "' --format json").out);
+  const auto refj = nlohmann::json::parse(run_screen({ref, kData, "--format", "json"}).out);
   const auto tuned = nlohmann::json::parse(
-      run_screen("'" + rules + "' '" + kData + "' --set q=" + fmt_double(mj["best"]["params"]["q"].get<double>()) +
-                 " --format json").out);
+      run_screen({rules, kData, "--set", "q=" + fmt_double(mj["best"]["params"]["q"].get<double>()), "--format", "json"}).out);
   EXPECT_EQ(tuned["switch_over"]["value"], refj["switch_over"]["value"]);
 }
 
 TEST(TuneCommand, MinRpiIsNoWorseThanAnyScannedValue) {
   Dir d;
   const auto rules = d.file("line.req", "param q = 0\nrequire line: EA_CG_z <= 1250 * Gamma[5][1][5] + q\n");
-  const auto t = run_screen("tune '" + rules + "' '" + kData + "' --param q --min-rpi --limit 4.5 --format json");
+  const auto t = run_screen({"tune", rules, kData, "--param", "q", "--min-rpi", "--limit", "4.5", "--format", "json"});
   ASSERT_EQ(t.exit_code, 0) << t.err;
   const double best = nlohmann::json::parse(t.out)["best"]["RPI"].get<double>();
   for (double q : {-400.0, -100.0, 0.0, 100.0, 300.0, 600.0}) {
-    const auto s = run_screen("'" + rules + "' '" + kData + "' --limit 4.5 --set q=" + fmt_double(q) + " --format json");
+    const auto s = run_screen({rules, kData, "--limit", "4.5", "--set", "q=" + fmt_double(q), "--format", "json"});
     EXPECT_LE(best, nlohmann::json::parse(s.out)["limit"]["RPI"].get<double>() + 1e-15) << q;
   }
   // Two params: scan m, solve q.
   const auto two = d.file("two.req", "param m = 1250\nparam q = 0\nrequire line: EA_CG_z <= m * Gamma[5][1][5] + q\n");
-  const auto s2 = run_screen("tune '" + two + "' '" + kData + "' --param m=1000:1500:3 --param q --min-rpi --limit 4.5 --format json");
+  const auto s2 = run_screen({"tune", two, kData, "--param", "m=1000:1500:3", "--param", "q", "--min-rpi", "--limit", "4.5", "--format", "json"});
   ASSERT_EQ(s2.exit_code, 0) << s2.err;
   EXPECT_EQ(nlohmann::json::parse(s2.out)["scan"].size(), 3u);
-  EXPECT_EQ(run_screen("tune '" + two + "' '" + kData + "' --param qq --min-rpi").exit_code, 2);
-  EXPECT_EQ(run_screen("tune '" + two + "' '" + kData + "' --param q").exit_code, 2);
+  EXPECT_EQ(run_screen({"tune", two, kData, "--param", "qq", "--min-rpi"}).exit_code, 2);
+  EXPECT_EQ(run_screen({"tune", two, kData, "--param", "q"}).exit_code, 2);
 }
 
 }  // namespace
@@ -317,16 +325,15 @@ namespace {
 
 TEST(ShippedRules, RunOnAGeneratedDataset) {
   // rules/*.req must keep binding to what `screen generate` writes.
-  const auto dir = fixtures::temp_dir("shipped-rules");
+  const fixtures::TempDir tmp("shipped-rules");
+  const std::filesystem::path& dir = tmp.path();
   const std::string src = MOUNTSCREEN_SOURCE_DIR;
   const std::string data = (dir / "d.parquet").string();
-  ASSERT_EQ(run_screen("generate '" + src + "/datasets/nominal.toml' -n 400 -q -o '" + data + "'").exit_code, 0);
-  const auto r = run_screen("compare '" + src + "/rules/benchmark.req' '" + src + "/rules/new.req' '" + data +
-                            "' --limit-from '" + src + "/rules/benchmark.req' --format json");
+  ASSERT_EQ(run_screen({"generate", src + "/datasets/nominal.toml", "-n", "400", "-q", "-o", data}).exit_code, 0);
+  const auto r = run_screen({"compare", src + "/rules/benchmark.req", src + "/rules/new.req", data, "--limit-from", src + "/rules/benchmark.req", "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["rule_sets"].size(), 2u);
-  EXPECT_EQ(run_screen("check '" + src + "/rules/new.req' '" + data + "'").exit_code, 0);
-  fs::remove_all(dir);
+  EXPECT_EQ(run_screen({"check", src + "/rules/new.req", data}).exit_code, 0);
 }
 
 TEST(ScreenCommand, CsvDatasetWarningsAreShown) {
@@ -334,7 +341,7 @@ TEST(ScreenCommand, CsvDatasetWarningsAreShown) {
   const Dir d;
   const std::string rules = d.file("r.req", "metric VDV\nrequire a: x <= 2\n");
   const std::string data = d.file("d.csv", "id,x,VDV\n0,1,0.5\n1,#N/A,0.7\n2,3,0.9\n");
-  const auto r = run_screen("'" + rules + "' '" + data + "' --format json");
+  const auto r = run_screen({rules, data, "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("warning[csv-error-cell]"), std::string::npos) << r.err;
   const auto j = nlohmann::json::parse(r.out);

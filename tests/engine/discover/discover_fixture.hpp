@@ -51,11 +51,11 @@ inline SmallData small_data(const std::string& dir, std::size_t rows, unsigned s
   return s;
 }
 
-// A test with a fresh temporary directory, removed afterwards.
+// A test with a fresh temporary directory, removed with the test object.
 class DiscoverTest : public ::testing::Test {
  protected:
-  std::filesystem::path dir = temp_dir("discover-test");
-  void TearDown() override { std::filesystem::remove_all(dir); }
+  const TempDir tmp{"discover-test"};
+  const std::filesystem::path& dir = tmp.path();
 };
 
 }  // namespace mountscreen::fixtures

@@ -44,15 +44,9 @@ io::Table read_all(const std::string& path) {
   return all;
 }
 
-struct TempDir {
-  fs::path dir = fixtures::temp_dir("generate");
-  ~TempDir() { fs::remove_all(dir); }
-  std::string operator/(const std::string& name) const { return (dir / name).string(); }
-};
-
 TEST(Generate, ByteIdenticalForAnyThreadCount) {
   const mountscreen::Setup s = nominal_with_sampling(3000);
-  TempDir tmp;
+  const fixtures::TempDir tmp("generate");
   for (const std::size_t chunk : {std::size_t{4096}, std::size_t{333}}) {
     Options a;
     exec::Executor a_executor(1);
@@ -65,13 +59,13 @@ TEST(Generate, ByteIdenticalForAnyThreadCount) {
     Options c = a;
     exec::Executor c_executor(3);
     c.executor = &c_executor;
-    generate(s, s.sampling, tmp / "a.parquet", a);
-    generate(s, s.sampling, tmp / "b.parquet", b);
-    generate(s, s.sampling, tmp / "c.parquet", c);
-    const std::string fa = fixtures::read_file(tmp / "a.parquet");
-    EXPECT_EQ(fa, fixtures::read_file(tmp / "b.parquet")) << chunk;
-    EXPECT_EQ(fa, fixtures::read_file(tmp / "c.parquet")) << chunk;
-    const ParquetReader r = ParquetReader::open(tmp / "a.parquet");
+    generate(s, s.sampling, tmp.file("a.parquet"), a);
+    generate(s, s.sampling, tmp.file("b.parquet"), b);
+    generate(s, s.sampling, tmp.file("c.parquet"), c);
+    const std::string fa = fixtures::read_file(tmp.file("a.parquet"));
+    EXPECT_EQ(fa, fixtures::read_file(tmp.file("b.parquet"))) << chunk;
+    EXPECT_EQ(fa, fixtures::read_file(tmp.file("c.parquet"))) << chunk;
+    const ParquetReader r = ParquetReader::open(tmp.file("a.parquet"));
     ASSERT_EQ(r.num_row_groups(), 3u);
     for (std::size_t g = 0; g < 3; ++g) EXPECT_EQ(r.row_group_rows(g), 1000);
   }
@@ -79,24 +73,24 @@ TEST(Generate, ByteIdenticalForAnyThreadCount) {
 
 TEST(Generate, ChunkingMovesPageBoundariesNotRows) {
   const mountscreen::Setup s = nominal_with_sampling(2500);
-  TempDir tmp;
+  const fixtures::TempDir tmp("generate");
   Options a;
   a.row_group_rows = 1000;
   Options b = a;
   b.chunk_rows = 300;  // 4 chunks of 250 per group; the last group 500 = 2 chunks
-  generate(s, s.sampling, tmp / "a.parquet", a);
-  generate(s, s.sampling, tmp / "b.parquet", b);
-  const io::Table ta = read_all(tmp / "a.parquet");
-  const io::Table tb = read_all(tmp / "b.parquet");
+  generate(s, s.sampling, tmp.file("a.parquet"), a);
+  generate(s, s.sampling, tmp.file("b.parquet"), b);
+  const io::Table ta = read_all(tmp.file("a.parquet"));
+  const io::Table tb = read_all(tmp.file("b.parquet"));
   ASSERT_EQ(ta.num_rows, 2500u);
   ASSERT_EQ(tb.num_rows, 2500u);
   for (std::size_t c = 0; c < ta.columns.size(); ++c) {
     EXPECT_TRUE(ta.columns[c].values == tb.columns[c].values) << ta.columns[c].descriptor.name;
   }
-  const ParquetReader r = ParquetReader::open(tmp / "b.parquet");
+  const ParquetReader r = ParquetReader::open(tmp.file("b.parquet"));
   EXPECT_EQ(r.row_group_rows(2), 500);
   // Row-group statistics do not depend on the chunking either.
-  const ParquetReader q = ParquetReader::open(tmp / "a.parquet");
+  const ParquetReader q = ParquetReader::open(tmp.file("a.parquet"));
   for (std::size_t g = 0; g < r.num_row_groups(); ++g) {
     for (std::size_t k = 0; k < r.schema().size(); ++k) {
       EXPECT_EQ(r.chunk(g, k).statistics.min, q.chunk(g, k).statistics.min);
@@ -107,16 +101,16 @@ TEST(Generate, ChunkingMovesPageBoundariesNotRows) {
 
 TEST(Generate, PiecesHoldTheSameRowsAsOneRun) {
   const mountscreen::Setup s = nominal_with_sampling(1000);
-  TempDir tmp;
+  const fixtures::TempDir tmp("generate");
   Options whole, first, second;
   first.end = 370;
   second.begin = 370;
-  generate(s, s.sampling, tmp / "whole.parquet", whole);
-  generate(s, s.sampling, tmp / "first.parquet", first);
-  generate(s, s.sampling, tmp / "second.parquet", second);
-  const io::Table w = read_all(tmp / "whole.parquet");
-  io::Table p = read_all(tmp / "first.parquet");
-  const io::Table q = read_all(tmp / "second.parquet");
+  generate(s, s.sampling, tmp.file("whole.parquet"), whole);
+  generate(s, s.sampling, tmp.file("first.parquet"), first);
+  generate(s, s.sampling, tmp.file("second.parquet"), second);
+  const io::Table w = read_all(tmp.file("whole.parquet"));
+  io::Table p = read_all(tmp.file("first.parquet"));
+  const io::Table q = read_all(tmp.file("second.parquet"));
   ASSERT_EQ(p.columns.size(), w.columns.size());
   for (std::size_t c = 0; c < p.columns.size(); ++c) io::append_rows(p.columns[c], q.columns[c]);
   for (std::size_t c = 0; c < w.columns.size(); ++c) {
@@ -126,9 +120,9 @@ TEST(Generate, PiecesHoldTheSameRowsAsOneRun) {
 
 TEST(Generate, EachRowIsTheAnalysisOfItsParameters) {
   const mountscreen::Setup s = nominal_with_sampling(200);
-  TempDir tmp;
-  generate(s, s.sampling, tmp / "d.parquet", Options{});
-  const io::Table t = read_all(tmp / "d.parquet");
+  const fixtures::TempDir tmp("generate");
+  generate(s, s.sampling, tmp.file("d.parquet"), Options{});
+  const io::Table t = read_all(tmp.file("d.parquet"));
   ASSERT_EQ(t.num_rows, 200u);
   const auto& cols = quantity::columns();
   for (std::size_t r = 0; r < t.num_rows; r += 17) {
@@ -153,11 +147,11 @@ TEST(Generate, EachRowIsTheAnalysisOfItsParameters) {
 
 TEST(Generate, SchemaUnitsAndProvenanceInMetadata) {
   const mountscreen::Setup s = nominal_with_sampling(10);
-  TempDir tmp;
+  const fixtures::TempDir tmp("generate");
   Options o;
   o.program_version = "9.9.9";
-  generate(s, s.sampling, tmp / "m.parquet", o);
-  const ParquetReader r = ParquetReader::open(tmp / "m.parquet");
+  generate(s, s.sampling, tmp.file("m.parquet"), o);
+  const ParquetReader r = ParquetReader::open(tmp.file("m.parquet"));
   ASSERT_EQ(r.schema().size(), 1u + 18u + quantity::kCount + 1u);
   EXPECT_EQ(r.schema()[0].name, "id");
   EXPECT_EQ(r.schema()[0].value_type, io::ValueType::int64);
@@ -183,11 +177,11 @@ TEST(Generate, InvalidSetupsAreKeptWithTheirStatus) {
   // One mount on its own cannot hold the rotations: every sample is K_not_pd.
   mountscreen::Setup s = nominal_with_sampling(50);
   s.mounts.resize(1);
-  TempDir tmp;
-  const Summary sum = generate(s, s.sampling, tmp / "bad.parquet", Options{});
+  const fixtures::TempDir tmp("generate");
+  const Summary sum = generate(s, s.sampling, tmp.file("bad.parquet"), Options{});
   EXPECT_EQ(sum.rows, 50u);
   EXPECT_EQ(sum.rows_by_status[static_cast<int>(Status::K_not_pd)], 50u);
-  const io::Table t = read_all(tmp / "bad.parquet");
+  const io::Table t = read_all(tmp.file("bad.parquet"));
   ASSERT_EQ(t.num_rows, 50u);
   for (std::size_t r = 0; r < t.num_rows; ++r) {
     EXPECT_EQ(t.find("status")->strings()[r], "K_not_pd");
@@ -199,12 +193,12 @@ TEST(Generate, InvalidSetupsAreKeptWithTheirStatus) {
 TEST(Generate, StatisticsLeaveOutNanChunks) {
   mountscreen::Setup s = nominal_with_sampling(300);
   s.mounts.resize(1);  // every row K_not_pd: its quantities are NaN
-  TempDir tmp;
+  const fixtures::TempDir tmp("generate");
   Options o;
   o.row_group_rows = 128;
   o.chunk_rows = 50;
-  generate(s, s.sampling, tmp / "nan.parquet", o);
-  const ParquetReader r = ParquetReader::open(tmp / "nan.parquet");
+  generate(s, s.sampling, tmp.file("nan.parquet"), o);
+  const ParquetReader r = ParquetReader::open(tmp.file("nan.parquet"));
   const std::size_t vdv = *r.column_index("VDV"), kx = *r.column_index("engine_kx");
   std::map<std::string, std::string> kv;
   for (const auto& e : r.key_value_metadata()) kv[e.key] = e.value.value_or("");
@@ -223,24 +217,24 @@ TEST(Generate, StatisticsLeaveOutNanChunks) {
 
 TEST(Generate, CancellingLeavesNoFile) {
   const mountscreen::Setup s = nominal_with_sampling(5000);
-  TempDir tmp;
+  const fixtures::TempDir tmp("generate");
   std::atomic<bool> cancel{false};
   Options o;
   o.chunk_rows = 100;
   o.cancel = &cancel;
   o.progress = [&](std::uint64_t done, std::uint64_t) { cancel = done >= 300; };
-  EXPECT_THROW(generate(s, s.sampling, tmp / "x.parquet", o), Cancelled);
-  EXPECT_TRUE(fs::is_empty(tmp.dir)) << "a partial or temporary file was left";
+  EXPECT_THROW(generate(s, s.sampling, tmp.file("x.parquet"), o), Cancelled);
+  EXPECT_TRUE(fs::is_empty(tmp.path())) << "a partial or temporary file was left";
 }
 
 TEST(Generate, BadRowRangeIsAnInputError) {
   const mountscreen::Setup s = nominal_with_sampling(100);
-  TempDir tmp;
+  const fixtures::TempDir tmp("generate");
   Options o;
   o.begin = 50;
   o.end = 200;
-  EXPECT_THROW(generate(s, s.sampling, tmp / "x.parquet", o), InputError);
-  EXPECT_TRUE(fs::is_empty(tmp.dir));
+  EXPECT_THROW(generate(s, s.sampling, tmp.file("x.parquet"), o), InputError);
+  EXPECT_TRUE(fs::is_empty(tmp.path()));
 }
 
 }  // namespace

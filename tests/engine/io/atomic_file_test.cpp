@@ -43,17 +43,18 @@ pid_t ended_pid() {
 }
 
 TEST(AtomicFile, WritesAndReplacesWhole) {
-  const auto dir = fixtures::temp_dir("atomic-file");
+  const fixtures::TempDir tmp("atomic-file");
+  const std::filesystem::path& dir = tmp.path();
   const std::string path = (dir / "out.txt").string();
   write_file_atomically(path, "first version, longer than the second\n");
   write_file_atomically(path, "second\n");
   EXPECT_EQ(fixtures::read_file(path), "second\n");
   EXPECT_EQ(entries(dir), 1U);  // no temporary left beside it
-  fs::remove_all(dir);
 }
 
 TEST(AtomicFile, UncommittedLeavesNothingAndKeepsTheOldFile) {
-  const auto dir = fixtures::temp_dir("atomic-file-unwind");
+  const fixtures::TempDir tmp("atomic-file-unwind");
+  const std::filesystem::path& dir = tmp.path();
   const std::string path = (dir / "out.txt").string();
   write_file_atomically(path, "old");
   try {
@@ -65,11 +66,11 @@ TEST(AtomicFile, UncommittedLeavesNothingAndKeepsTheOldFile) {
   }
   EXPECT_EQ(fixtures::read_file(path), "old");
   EXPECT_EQ(entries(dir), 1U);
-  fs::remove_all(dir);
 }
 
 TEST(AtomicFile, FailureIsARunErrorNamingTheTarget) {
-  const auto dir = fixtures::temp_dir("atomic-file-fail");
+  const fixtures::TempDir tmp("atomic-file-fail");
+  const std::filesystem::path& dir = tmp.path();
   // The target is a directory: the rename over it fails after the text was written.
   fs::create_directories(dir / "taken");
   try {
@@ -84,11 +85,11 @@ TEST(AtomicFile, FailureIsARunErrorNamingTheTarget) {
   // No such directory: nothing can be created at all.
   EXPECT_THROW(write_file_atomically((dir / "missing" / "out.txt").string(), "text"), RunError);
   EXPECT_EQ(entries(dir), 1U);
-  fs::remove_all(dir);
 }
 
 TEST(AtomicFile, RemovesTheTemporariesOfEndedRunsOnly) {
-  const auto dir = fixtures::temp_dir("atomic-file-stale");
+  const fixtures::TempDir tmp("atomic-file-stale");
+  const std::filesystem::path& dir = tmp.path();
   const std::string path = (dir / "data.parquet").string();
   const std::string dead = path + ".tmp-" + host() + "-" + std::to_string(ended_pid()) + "-AbC123";
   const std::string alive = path + ".tmp-" + host() + "-" + std::to_string(::getppid()) + "-XyZ789";
@@ -105,11 +106,11 @@ TEST(AtomicFile, RemovesTheTemporariesOfEndedRunsOnly) {
   f.write("x");
   f.commit();
   EXPECT_EQ(fixtures::read_file(path), "x");
-  fs::remove_all(dir);
 }
 
 TEST(AtomicFile, SignalCleanupRemovesOpenTemporaries) {
-  const auto dir = fixtures::temp_dir("atomic-file-signal");
+  const fixtures::TempDir tmp("atomic-file-signal");
+  const std::filesystem::path& dir = tmp.path();
   {
     AtomicFile a((dir / "a.txt").string());
     AtomicFile b((dir / "b.txt").string());
@@ -121,7 +122,6 @@ TEST(AtomicFile, SignalCleanupRemovesOpenTemporaries) {
   // A file opened after the cleanup is not affected by the one before.
   write_file_atomically((dir / "c.txt").string(), "c");
   EXPECT_EQ(entries(dir), 1U);
-  fs::remove_all(dir);
 }
 
 }  // namespace

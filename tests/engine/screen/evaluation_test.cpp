@@ -27,7 +27,8 @@ TEST(Evaluation, CountsMatchDuckDbOnTheMcLikeFixture) {
   //   VDV > 3.0 AND Gamma_1_2_3 < 0.5              -> 446
   //   NOT (EA_CG_z > 900 OR Gamma_6_6_6 >= 0.25)   -> 523
   //   quantile_cont(VDV, 0.95)                     -> 5.1669723869455995
-  const auto dir = fixtures::temp_dir("eval-duckdb");
+  const fixtures::TempDir tmp("eval-duckdb");
+  const std::filesystem::path& dir = tmp.path();
   const Dataset data = Dataset::open(kMcLike);
   const expr::RuleSet a = load_rules(
       write_text(dir.string(), "a.req", "require r: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\n"),
@@ -46,11 +47,11 @@ TEST(Evaluation, CountsMatchDuckDbOnTheMcLikeFixture) {
   EXPECT_EQ(count(rows[2]).invalid, 0);
   std::vector<double> vdv(rows[0].metric.begin(), rows[0].metric.end());
   EXPECT_NEAR(percentile(vdv, 95.0), 5.1669723869455995, 1e-12);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Evaluation, PartitionAndConjunctionProperties) {
-  const auto dir = fixtures::temp_dir("eval-props");
+  const fixtures::TempDir tmp("eval-props");
+  const std::filesystem::path& dir = tmp.path();
   const Dataset data = Dataset::open(kMcLike);
   const expr::RuleSet a =
       load_rules(write_text(dir.string(), "a.req", "require a: EA_CG_z <= 400\n"), data);
@@ -72,11 +73,11 @@ TEST(Evaluation, PartitionAndConjunctionProperties) {
   // Failing counts: each requirement alone excludes no more than it fails.
   EXPECT_LE(rows[1].alone[0], rows[1].fails[0]);
   EXPECT_LE(rows[1].alone[1], rows[1].fails[1]);
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Evaluation, NullAndNanRowsAreInvalidNotExcluded) {
-  const auto dir = fixtures::temp_dir("eval-nan");
+  const fixtures::TempDir tmp("eval-nan");
+  const std::filesystem::path& dir = tmp.path();
   const std::string csv = dir.string() + "/d.csv";
   std::ofstream(csv) << "VDV,x\n1.0,1\n2.0,\n,3\n4.0,NaN\n5.0,10\n";
   const Dataset data = Dataset::open(csv);
@@ -92,7 +93,6 @@ TEST(Evaluation, NullAndNanRowsAreInvalidNotExcluded) {
   const expr::RuleSet s =
       load_rules(write_text(dir.string(), "s.req", "require r: sqrt(x - 2) < 100\n"), data);
   EXPECT_EQ(count(evaluate({&s}, data)[0]).invalid, 4);
-  std::filesystem::remove_all(dir);
 }
 
 // Eight row groups of 1000 rows; x rises with the group (group g holds x in
@@ -143,7 +143,8 @@ bool same_rows(const RuleSetRows& a, const RuleSetRows& b) {
 }
 
 TEST(Evaluation, RowGroupStatisticsSkipWorkWithoutChangingResults) {
-  const auto dir = fixtures::temp_dir("eval-stats");
+  const fixtures::TempDir tmp("eval-stats");
+  const std::filesystem::path& dir = tmp.path();
   const Dataset data = Dataset::open(write_sorted_groups(dir.string()));
   ASSERT_EQ(data.num_batches(), 8U);
   const expr::RuleSet one = load_rules(
@@ -195,7 +196,8 @@ TEST(Evaluation, ResultsDoNotDependOnThreadsWhateverTheBinScale) {
   // in group 5, so its chunk there has no min/max: its bin scale comes from the
   // first batch read (the batches decoded before it wait); z has statistics
   // everywhere, so its scale comes from the file.
-  const auto dir = fixtures::temp_dir("eval-threads");
+  const fixtures::TempDir tmp("eval-threads");
+  const std::filesystem::path& dir = tmp.path();
   const Dataset data = Dataset::open(write_sorted_groups(dir.string()));
   ASSERT_FALSE(data.value_bounds("VDV").has_value());
   ASSERT_TRUE(data.value_bounds("z").has_value());
@@ -231,7 +233,6 @@ TEST(Evaluation, ResultsDoNotDependOnThreadsWhateverTheBinScale) {
       EXPECT_EQ(got[0].first_failing, want[0].first_failing);
     }
   }
-  std::filesystem::remove_all(dir);
 }
 
 TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
@@ -240,7 +241,8 @@ TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
   // the gathered rows must be the kept valid rows of the bins its ranges reach, for any
   // thread count. VDV's scale comes from the first batch (NaNs, no statistics), z's
   // from the file.
-  const auto dir = fixtures::temp_dir("eval-gather");
+  const fixtures::TempDir tmp("eval-gather");
+  const std::filesystem::path& dir = tmp.path();
   const Dataset data = Dataset::open(write_sorted_groups(dir.string()));
   const expr::RuleSet by_vdv = load_rules(
       write_text(dir.string(), "v.req", "require a: x <= 35\nrequire b: y < 0.7\n"), data);
@@ -323,7 +325,6 @@ TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
   EvaluateOptions no_chooser = kept;
   no_chooser.keep_rows = false;
   EXPECT_THROW(evaluate({&by_vdv}, data, no_chooser), std::logic_error);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

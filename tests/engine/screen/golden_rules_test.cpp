@@ -1,17 +1,21 @@
 // Data-driven screening cases (sqllogictest style): every *.reqtest file under
 // tests/rules holds cases of rule text, an inline CSV dataset and the expected
-// counts or error. A failing case names its file and case.
+// counts or error. A failing case names its file and case. Every case runs twice: in
+// process over every row, and through the CLI's default path (`screen RULES DATA`,
+// whose scan keeps only the rows near the thresholds); the two must agree.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "engine/screen/evaluation.hpp"
 #include "engine/screen/metrics.hpp"
 #include "engine/screen/screening.hpp"
 #include "tests/support/files.hpp"
+#include "tests/support/run.hpp"
 
 namespace mountscreen::screen {
 namespace {
@@ -68,10 +72,36 @@ std::vector<Case> load_cases() {
   return cases;
 }
 
+// A JSON report without its "scan" (what the pass read differs between the paths).
+nlohmann::json without_scan(const std::string& json) {
+  nlohmann::json j = nlohmann::json::parse(json);
+  j.erase("scan");
+  return j;
+}
+
+// `screen REQ CSV [--limit T] --format json` against the report made in process from
+// every row with the same limit.
+void expect_cli_agrees(const std::string& req, const std::string& csv, const expr::RuleSet& rs,
+                       const Dataset& data, const std::string& limit) {
+  std::vector<std::string> args{req, csv, "--format", "json"};
+  LimitSpec spec;
+  if (!limit.empty()) {
+    args.insert(args.end(), {"--limit", limit});
+    spec.value = std::stod(limit);
+  }
+  ScreenOptions every_row;
+  every_row.keep_rows = true;
+  const std::string want = render_json(run_screen({&rs}, data, spec, every_row).report);
+  const fixtures::RunResult cli = fixtures::run_screen(args);
+  ASSERT_EQ(cli.exit_code, 0) << cli.err;
+  EXPECT_EQ(without_scan(cli.out), without_scan(want)) << "--limit " << limit;
+}
+
 TEST(GoldenRules, EveryCase) {
   const auto cases = load_cases();
   ASSERT_GE(cases.size(), 10u);
-  const auto dir = fixtures::temp_dir("golden-rules");
+  const fixtures::TempDir tmp("golden-rules");
+  const std::filesystem::path& dir = tmp.path();
   for (const Case& c : cases) {
     SCOPED_TRACE(c.file + ": case " + c.name);
     ASSERT_FALSE(c.expect.empty()) << "a case needs an expect section";
@@ -107,9 +137,13 @@ TEST(GoldenRules, EveryCase) {
           EXPECT_EQ(items.at(0).message, c.message);
         }
       }
+      const fixtures::RunResult cli = fixtures::run_screen({req, csv});
+      EXPECT_EQ(cli.exit_code, 2) << cli.err;
+      EXPECT_NE(cli.err.find(req + ":" + pos + ": error[" + code + "]"), std::string::npos) << cli.err;
       continue;
     }
     const expr::RuleSet rs = load_rules(req, data);
+    expect_cli_agrees(req, csv, rs, data, "");
     const auto rows = evaluate({&rs}, data);
     const Counts n = count(rows[0]);
     const Switchover sw = switchover(rows[0]);
@@ -125,8 +159,11 @@ TEST(GoldenRules, EveryCase) {
         // rpi_at T WANT: RPI at threshold T; switchover WANT: the switch-over threshold.
         double t = 0.0, want_d = 0.0;
         if (key == "rpi_at") {
-          s >> t >> want_d;
+          std::string t_text;
+          s >> t_text >> want_d;
+          t = std::stod(t_text);
           EXPECT_DOUBLE_EQ(at_threshold(rows[0], t).rpi, want_d) << e;
+          expect_cli_agrees(req, csv, rs, data, t_text);
         } else {
           s >> want_d;
           ASSERT_TRUE(sw.defined) << e;
@@ -146,7 +183,6 @@ TEST(GoldenRules, EveryCase) {
       }
     }
   }
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -120,9 +120,10 @@ struct Fixture {
 };
 
 const Fixture& fixture() {
+  static const fixtures::TempDir tmp("scan-pipeline");  // removed at exit
   static const Fixture f = [] {
     Fixture x;
-    x.dir = fixtures::temp_dir("scan-pipeline");
+    x.dir = tmp.path();
     // One row group, even groups, an uneven last group, and groups smaller than a
     // program batch.
     for (const std::size_t rows : {5000, 1000, 777, 64}) x.files.push_back(write_rows(x.dir, rows));
@@ -225,7 +226,8 @@ TEST(ScanPipeline, ChunksThatOnlyDecidedRequirementsReadAreNotRead) {
   // Expected from the data: per row group, `x <= 35` is decided when all its x lie on
   // one side of 35, and then x (read by nothing else in this rule set, and no NaN) is
   // left unread; y and VDV are always read (y's NaNs, VDV the metric with NaNs).
-  const auto dir = fixtures::temp_dir("scan-pipeline-stats");
+  const fixtures::TempDir tmp("scan-pipeline-stats");
+  const std::filesystem::path& dir = tmp.path();
   const std::string rules = write_text(dir.string(), "x.req", "require a: x <= 35\nrequire b: y < 0.7\n");
   std::int64_t skipped_anywhere = 0;
   for (const std::string& file : fixture().files) {
@@ -258,7 +260,6 @@ TEST(ScanPipeline, ChunksThatOnlyDecidedRequirementsReadAreNotRead) {
     }
   }
   EXPECT_GT(skipped_anywhere, 0);  // the smaller row groups lie on one side of 35
-  std::filesystem::remove_all(dir);
 }
 
 // [first, last) bytes of column `column`'s chunk in row group `group` of a file image.
@@ -278,7 +279,8 @@ std::pair<std::int64_t, std::int64_t> chunk_bytes(const std::string& bytes, std:
 TEST(ScanPipeline, TheFirstDamagedChunkInFileOrderDecidesTheError) {
   // Two damaged chunks, x in group 1 and y in group 3 (of 5): whichever thread meets
   // which first, the error is about the earlier one.
-  const auto dir = fixtures::temp_dir("scan-pipeline-damaged");
+  const fixtures::TempDir tmp("scan-pipeline-damaged");
+  const std::filesystem::path& dir = tmp.path();
   std::string bytes = fixtures::read_file(fixture().files[1]);
   const auto first = chunk_bytes(bytes, 1, 1), second = chunk_bytes(bytes, 3, 2);
   for (const auto& [lo, hi] : {first, second}) {
@@ -309,7 +311,6 @@ TEST(ScanPipeline, TheFirstDamagedChunkInFileOrderDecidesTheError) {
       EXPECT_NE(d.message.find("'x'"), std::string::npos) << d.message;
     }
   }
-  std::filesystem::remove_all(dir);
 }
 
 TEST(ScanPipeline, RunsOnceAndRefusesOptionsThatCannotWork) {

@@ -60,7 +60,8 @@ TEST(RunScreen, WithoutKeptRowsTheReportIsTheSame) {
   // Oracle: the same run keeping every row (whose thresholds the metrics tests check
   // against sorts and direct counts). Rule sets alone and compared, the default limit,
   // a given one and one from a reference; the rows are in random order, so one pass.
-  const auto dir = fixtures::temp_dir("screen-gather");
+  const fixtures::TempDir tmp("screen-gather");
+  const std::filesystem::path& dir = tmp.path();
   const Dataset data = Dataset::open(write_groups(dir.string() + "/fair.parquet", 12, 5000, false));
   const expr::RuleSet a = load_rules(
       write_text(dir.string(), "a.req", "require a: x <= 0.6\nrequire b: y > 0.2\n"), data);
@@ -83,7 +84,6 @@ TEST(RunScreen, WithoutKeptRowsTheReportIsTheSame) {
       EXPECT_EQ(want.rows.front().metric.size(), 60000U);
     }
   }
-  std::filesystem::remove_all(dir);
 }
 
 TEST(RunScreen, AnUnfairFirstRowGroupHasItsMissedBinsReadAgain) {
@@ -91,7 +91,8 @@ TEST(RunScreen, AnUnfairFirstRowGroupHasItsMissedBinsReadAgain) {
   // lies far below them (and the percentile of the included well inside): the bins
   // gathered from the first group's estimate miss, and the second pass, reading only
   // the missed bins, must give the report of a run that kept every row.
-  const auto dir = fixtures::temp_dir("screen-unfair");
+  const fixtures::TempDir tmp("screen-unfair");
+  const std::filesystem::path& dir = tmp.path();
   const Dataset data =
       Dataset::open(write_groups(dir.string() + "/unfair.parquet", 12, 5000, true));
   const expr::RuleSet a =
@@ -107,7 +108,6 @@ TEST(RunScreen, AnUnfairFirstRowGroupHasItsMissedBinsReadAgain) {
   ASSERT_TRUE(want.report.rule_sets[0].switchover.defined);
   EXPECT_LT(want.report.rule_sets[0].switchover.at.threshold, 50.0);
   EXPECT_NE(render_text(got.report).find("2 passes"), std::string::npos);
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

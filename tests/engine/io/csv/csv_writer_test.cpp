@@ -98,7 +98,7 @@ TEST(CsvWriter, DoublesReadBackBitForBit) {
 }
 
 TEST(CsvWriter, StreamsBatchesIntoOneFileThatTheReaderReadsBack) {
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const std::string path = dir.file("out.csv");
   const Table t = mixed();
   {
@@ -127,7 +127,7 @@ TEST(CsvWriter, StreamsBatchesIntoOneFileThatTheReaderReadsBack) {
 }
 
 TEST(CsvWriter, AbandonedWriterLeavesNothing) {
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const std::string path = dir.file("out.csv");
   {
     CsvWriter w(path, mixed().schema());

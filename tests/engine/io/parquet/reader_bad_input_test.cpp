@@ -29,7 +29,7 @@ using test::fixture;
 // options, through `screen inspect` too: the same code must reach the user as
 // `error[CODE]` with the file and byte offset, exit code 2, nothing on stdout.
 Diagnostic read_error(const std::string& bytes, ReaderOptions options = {}, bool cli = true) {
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const std::string path = dir.file("bad.parquet");
   test::write_file(path, bytes);
   Diagnostic d = test::expect_input_error([&] {
@@ -117,7 +117,7 @@ TEST(BadInput, CraftedFileIsValidToBeginWith) {
   // The control: the hand-made layout reads back, so the cases below fail for
   // the one thing each of them breaks.
   const std::string body = doubles({1.5, -2.0});
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   test::write_file(dir.file("ok.parquet"),
                    craft(page(data_header(2, 0, body.size(), body.size()), body), 2, 0));
   const auto r = ParquetReader::open(dir.file("ok.parquet"));
@@ -174,7 +174,7 @@ struct ReadBoth {
   std::vector<std::uint8_t> column_valid, chunk_valid;
 };
 ReadBoth read_both(const std::string& bytes) {
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const std::string path = dir.file("x.parquet");
   test::write_file(path, bytes);
   const auto r = ParquetReader::open(path);
@@ -430,7 +430,7 @@ TEST(BadInput, CorruptThrift) {
 
   // Random damage anywhere in the footer: an error or (if harmless) success, never a crash.
   std::mt19937 rng(7);
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const std::string path = dir.file("flip.parquet");
   for (int trial = 0; trial < 300; ++trial) {
     std::string b = bytes;
@@ -499,7 +499,7 @@ TEST(BadInput, CorruptChunkOfAnUnreadColumnFailsOnlyWhenRead) {
   const std::size_t at = footer_at(bytes) + chunk_span(bytes, 1, 1).offset;
   ASSERT_EQ(bytes[at], '\x26');  // delta 2, i64
   bytes[at] = '\x25';            // delta 2, i32
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const std::string path = dir.file("y.parquet");
   test::write_file(path, bytes);
   const Diagnostic want = whole_footer_error(bytes, path);
@@ -533,7 +533,7 @@ TEST(BadInput, ChunkWithoutMetadataStillFailsAtOpen) {
   const std::size_t at = bytes.find('\x1c', footer_at(bytes) + span.offset);  // delta 1, struct
   ASSERT_LT(at, footer_at(bytes) + span.offset + span.size);
   bytes[at] = '\x2c';
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const std::string path = dir.file("y.parquet");
   test::write_file(path, bytes);
   const Diagnostic d = test::expect_input_error([&] { (void)ParquetReader::open(path); });
@@ -555,7 +555,7 @@ TEST(BadInput, StructurallyCorruptChunkStillFailsAtOpen) {
   const auto len = static_cast<std::uint32_t>(at + 6 - footer_at(good));
   std::memcpy(cut.data() + cut.size() - 8, &len, 4);
   for (const std::string* b : {&unknown, &cut}) {
-    test::TempDir dir;
+    fixtures::TempDir dir("io");
     const std::string path = dir.file("y.parquet");
     test::write_file(path, *b);
     const Diagnostic want = whole_footer_error(*b, path);
@@ -612,7 +612,7 @@ TEST(BadInput, DictionaryIndexOutOfRange) {
   std::string ok(1, '\x03');
   const std::vector<std::uint32_t> good{0, 1, 1};
   rle_encode(good, 3, ok);
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   test::write_file(dir.file("ok.parquet"),
                    craft(first + page(data_header(3, 8, ok.size(), ok.size()), ok), 3, 0, true));
   const Table t = ParquetReader::open(dir.file("ok.parquet")).read_row_group(0);
@@ -689,7 +689,7 @@ TEST(BadInput, UnsupportedColumnsAreListedAndRefusedOnlyWhenAsked) {
   file += w.bytes();
   file.append(reinterpret_cast<const char*>(&len), 4);
   file += "PAR1";
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const std::string path = dir.file("nested.parquet");
   test::write_file(path, file);
 
@@ -785,9 +785,10 @@ TEST(BadInput, DeltaByteArrayBombIsBounded) {
 
 TEST(BadInput, EveryInputThatEverCrashedTheFuzzer) {
   // tests/data/parquet/crashes/ keeps every input libFuzzer found; each must now be a
-  // clean InputError or a successful read.
+  // clean InputError or a successful read. A missing or empty folder fails: a replay of
+  // nothing would pass whatever the reader does.
   const std::string dir = std::string(MOUNTSCREEN_TEST_DATA_DIR) + "/parquet/crashes";
-  if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no crash inputs recorded";
+  ASSERT_TRUE(std::filesystem::is_directory(dir)) << dir << " is missing";
   std::size_t n = 0;
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     if (!e.is_regular_file() || e.path().filename().string().starts_with(".")) continue;
@@ -802,6 +803,7 @@ TEST(BadInput, EveryInputThatEverCrashedTheFuzzer) {
     }
     ++n;
   }
+  EXPECT_GE(n, 1u) << dir << " holds no input";
   SUCCEED() << n << " crash inputs replayed";
 }
 

@@ -182,7 +182,7 @@ TEST(Conformance, KeptFilesAreWhatThisCodeBuilds) {
   }
 }
 
-ParquetReader open_bytes(const test::TempDir& dir, const std::string& bytes,
+ParquetReader open_bytes(const fixtures::TempDir& dir, const std::string& bytes,
                          const std::string& name = "f.parquet") {
   const std::string path = dir.file(name);
   test::write_file(path, bytes);
@@ -190,7 +190,7 @@ ParquetReader open_bytes(const test::TempDir& dir, const std::string& bytes,
 }
 
 TEST(Conformance, RleBooleansInV1AndV2Pages) {
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const auto r = open_bytes(dir, bool_rle_file());
   const Table t = r.read_row_group(0);
   ASSERT_EQ(t.num_rows, kBoolRows);
@@ -212,7 +212,7 @@ TEST(Conformance, RleBooleanRunOfAnotherValueIsCorrupt) {
   const std::string body = le32(2) + runs;
   const HandChunk c =
       hand::chunk(hand::v1_data_page(3, Encoding::rle, body), Codec::uncompressed, {3});
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const auto r = open_bytes(
       dir, hand::hand_made_file({{"b", PhysicalType::boolean, false}}, {HandRowGroup{3, {c}}}));
   const Diagnostic d = test::expect_input_error([&] { (void)r.read_row_group(0); });
@@ -224,7 +224,7 @@ TEST(Conformance, EmptyCompressedSectionIsAnEmptyBodyForEveryCodec) {
   // LZ4 (Hadoop's framing) too, which DuckDB does not read (so not in the kept file).
   std::vector<Codec> codecs(std::begin(kEmptyCodecs), std::end(kEmptyCodecs));
   codecs.push_back(Codec::lz4);
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const auto r = open_bytes(dir, v2_empty_values_file(codecs));
   const Table t = r.read_row_group(0);
   ASSERT_EQ(t.columns.size(), codecs.size());
@@ -248,7 +248,7 @@ TEST(Conformance, EmptyCompressedSectionClaimingBytesIsRefused) {
     v.definition_levels_byte_length = static_cast<std::int32_t>(def.size());
     h.data_v2 = v;
     const HandChunk c = hand::chunk(hand::page(h, def), codec, {0});
-    test::TempDir dir;
+    fixtures::TempDir dir("io");
     const auto r = open_bytes(
         dir, hand::hand_made_file({{"f", PhysicalType::float32, true}}, {HandRowGroup{1, {c}}}));
     const Diagnostic d = test::expect_input_error([&] { (void)r.read_row_group(0); });
@@ -258,7 +258,7 @@ TEST(Conformance, EmptyCompressedSectionClaimingBytesIsRefused) {
 }
 
 TEST(Conformance, ColumnChunkKeyValueMetadataAndRealOffsets) {
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const auto r = open_bytes(dir, column_chunk_kv_file());
   ASSERT_EQ(r.num_row_groups(), 2u);
   EXPECT_EQ(r.row_group_rows(0), 0);
@@ -296,7 +296,7 @@ TEST(Conformance, ZeroRowChunkIsNotRead) {
   // A chunk of a zero-row row group whose offsets point nowhere: nothing of it is read.
   HandChunk c = hand::chunk("", Codec::uncompressed, {0});
   c.no_data_page_offset = true;
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const auto r = open_bytes(
       dir, hand::hand_made_file({{"x", PhysicalType::int64, true}}, {HandRowGroup{0, {c}}}));
   EXPECT_EQ(r.read_row_group(0).columns.at(0).size(), 0u);

@@ -168,7 +168,7 @@ TEST(ParquetReader, ProjectionReadsOnlyTheAskedChunks) {
   const ColumnMetaData& cm = *m.row_groups[0].columns[text].meta_data;
   const std::int64_t start = cm.dictionary_page_offset.value_or(cm.data_page_offset);
   std::memset(bytes.data() + start, 0xAB, static_cast<std::size_t>(cm.total_compressed_size));
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const std::string bad = dir.file("bad.parquet");
   test::write_file(bad, bytes);
 
@@ -219,7 +219,7 @@ TEST(ParquetReader, NullDoubleIsNaNWithValidityZero) {
 }
 
 TEST(ParquetReader, DirectoryOfPartsReadsAsOneTable) {
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   // Name order, not creation order: b is written first but read second.
   std::filesystem::copy_file(fixture("one_row.parquet"), dir.file("part-b.parquet"));
   std::filesystem::copy_file(fixture("flat_rowgroups.parquet"), dir.file("part-a.parquet"));
@@ -243,7 +243,7 @@ TEST(ParquetReader, DirectoryOfPartsReadsAsOneTable) {
   EXPECT_EQ(a.columns[0].as<double>().size(), b.columns[0].as<double>().size());
   EXPECT_EQ(a.columns[5].strings(), b.columns[5].strings());
 
-  test::TempDir empty;
+  fixtures::TempDir empty("io");
   EXPECT_EQ(test::expect_input_error([&] { (void)ParquetReader::open(empty.path()); }).code,
             "parquet-empty-directory");
 }

@@ -104,7 +104,7 @@ void expect_rows(const ParquetReader& r, const Table& t) {
 }
 
 void round_trip(const Table& t, WriterOptions o) {
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const std::string path = dir.file("t.parquet");
   write_parquet(path, t, o);
   const auto r = ParquetReader::open(path);
@@ -161,7 +161,7 @@ TEST(ParquetWriter, RoundTripLongRunsOfNullAndDefinedValues) {
   WriterOptions o;
   o.row_group_rows = rows;
   round_trip(t, o);
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   write_parquet(dir.file("t.parquet"), t, o);
   const Table back = ParquetReader::open(dir.file("t.parquet")).read_row_group(0);
   EXPECT_EQ(back.columns[0].null_count(), 8000u + 1000u);
@@ -185,7 +185,7 @@ TEST(ParquetWriter, StatisticsAndMetadata) {
   t.columns.push_back({make_descriptor("f", ValueType::float32, false),
                        std::vector<float>{1, 2, 3, 4, -0.0f, 8, NAN, 2},
                        {}});
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const std::string path = dir.file("s.parquet");
   WriterOptions o;
   o.row_group_rows = 4;
@@ -221,7 +221,7 @@ TEST(ParquetWriter, ZeroMinimumIsNegativeZero) {
   t.num_rows = 3;
   t.columns.push_back(
       {make_descriptor("x", ValueType::float64, false), std::vector<double>{0.0, 2.5, -0.0}, {}});
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   write_parquet(dir.file("z.parquet"), t);
   const ChunkStatistics s = ParquetReader::open(dir.file("z.parquet")).chunk(0, 0).statistics;
   EXPECT_EQ(std::get<double>(s.min), 0.0);
@@ -231,7 +231,7 @@ TEST(ParquetWriter, ZeroMinimumIsNegativeZero) {
 
 TEST(ParquetWriter, RepeatedStringsUseADictionary) {
   Table t = random_table(3000, 5, false);
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   write_parquet(dir.file("d.parquet"), t);
   const auto r = ParquetReader::open(dir.file("d.parquet"));
   const auto& labels = r.chunk(0, *r.column_index("label")).encodings;
@@ -242,7 +242,7 @@ TEST(ParquetWriter, RepeatedStringsUseADictionary) {
 
 TEST(ParquetWriter, StreamingBatchesEqualOneBatch) {
   const Table t = random_table(1000, 9, true);
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   WriterOptions o;
   o.row_group_rows = 300;
   {
@@ -289,7 +289,7 @@ std::vector<std::int64_t> row_group_sizes(const ParquetReader& r) {
 TEST(ParquetWriter, AppendedBatchesHoldTheRowsOfTheTablePath) {
   for (const Compression c : {Compression::zstd, Compression::snappy, Compression::none}) {
     const Table t = random_table(2500, 21, true);
-    test::TempDir dir;
+    fixtures::TempDir dir("io");
     WriterOptions o;
     o.compression = c;
     o.row_group_rows = 1000;
@@ -323,7 +323,7 @@ TEST(ParquetWriter, AppendedBatchesHoldTheRowsOfTheTablePath) {
 
 TEST(ParquetWriter, AppendedRowGroupsHoldWholeBatches) {
   const Table t = random_table(4001, 4, false);
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   WriterOptions o;
   o.row_group_rows = 1000;
   // 400+600 fill a group; 500+500 too; 2000 alone exceeds it; 1 is left for close().
@@ -339,7 +339,7 @@ TEST(ParquetWriter, AppendedRowGroupsHoldWholeBatches) {
 
 TEST(ParquetWriter, AppendAndWriteMixInOrder) {
   const Table t = random_table(900, 6, true);
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   WriterOptions o;
   o.row_group_rows = 500;
   {
@@ -369,7 +369,7 @@ TEST(ParquetWriter, AppendAndWriteMixInOrder) {
 }
 
 TEST(ParquetWriter, FailedWriteLeavesNoFile) {
-  test::TempDir dir;
+  fixtures::TempDir dir("io");
   const std::string path = dir.file("out.parquet");
   const Table t = random_table(100, 3, false);
   {
