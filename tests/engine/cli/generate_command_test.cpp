@@ -6,11 +6,11 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <utility>
 #include <vector>
-#include <nlohmann/json.hpp>
 
 #include "tests/support/run.hpp"
 
@@ -24,7 +24,8 @@ TEST(GenerateCommand, WritesTheDatasetAndASummary) {
   const fixtures::TempDir tmp("gen-cli");
   const std::filesystem::path& dir = tmp.path();
   const std::string out = (dir / "d.parquet").string();
-  const auto r = fixtures::run_screen({"generate", kNominal, "-n", "300", "--seed", "5", "--threads", "2", "-o", out});
+  const auto r = fixtures::run_screen(
+      {"generate", kNominal, "-n", "300", "--seed", "5", "--threads", "2", "-o", out});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("300 rows"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("ok"), std::string::npos);
@@ -33,7 +34,10 @@ TEST(GenerateCommand, WritesTheDatasetAndASummary) {
   EXPECT_TRUE(fs::exists(out));
   // The same rows again with one thread, byte for byte.
   const std::string out1 = (dir / "d1.parquet").string();
-  ASSERT_EQ(fixtures::run_screen({"generate", kNominal, "-n", "300", "--seed", "5", "--threads", "1", "-q", "-o", out1}).exit_code, 0);
+  ASSERT_EQ(fixtures::run_screen({"generate", kNominal, "-n", "300", "--seed", "5", "--threads",
+                                  "1", "-q", "-o", out1})
+                .exit_code,
+            0);
   EXPECT_EQ(fixtures::read_file(out), fixtures::read_file(out1));
   // inspect shows the provenance.
   const auto i = fixtures::run_screen({"inspect", out});
@@ -42,8 +46,13 @@ TEST(GenerateCommand, WritesTheDatasetAndASummary) {
 }
 
 TEST(GenerateCommand, BadOptionsAreExitTwo) {
-  EXPECT_EQ(fixtures::run_screen({"generate", kNominal, "--rows", "5", "-o", "/tmp/never.parquet"}).exit_code, 2);
-  EXPECT_EQ(fixtures::run_screen({"generate", kNominal, "-n", "10", "--rows", "5:50", "-o", "/tmp/never.parquet"}).exit_code, 2);
+  EXPECT_EQ(fixtures::run_screen({"generate", kNominal, "--rows", "5", "-o", "/tmp/never.parquet"})
+                .exit_code,
+            2);
+  EXPECT_EQ(fixtures::run_screen(
+                {"generate", kNominal, "-n", "10", "--rows", "5:50", "-o", "/tmp/never.parquet"})
+                .exit_code,
+            2);
   EXPECT_EQ(fixtures::run_screen({"generate", kNominal, "--method", "halton"}).exit_code, 2);
   EXPECT_FALSE(fs::exists("/tmp/never.parquet"));
 }
@@ -51,7 +60,8 @@ TEST(GenerateCommand, BadOptionsAreExitTwo) {
 TEST(GenerateCommand, SobolWarnsWhenNIsNotAPowerOfTwo) {
   const fixtures::TempDir tmp("gen-sobol");
   const std::filesystem::path& dir = tmp.path();
-  const auto r = fixtures::run_screen({"generate", kNominal, "-n", "100", "--method", "sobol", "-o", (dir / "s.parquet").string()});
+  const auto r = fixtures::run_screen(
+      {"generate", kNominal, "-n", "100", "--method", "sobol", "-o", (dir / "s.parquet").string()});
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.err.find("power of two"), std::string::npos) << r.err;
 }
@@ -66,9 +76,9 @@ TEST_P(GenerateSignal, LeavesNoPartialFile) {
   const std::filesystem::path& dir = tmp.path();
   const std::string out = (dir / "big.parquet").string();
   // A design far too large to finish; signal it once it is under way.
-  const pid_t pid = fixtures::spawn_program(MOUNTSCREEN_SCREEN_EXE,
-                                            {"generate", kNominal, "-n", "50000000", "-q", "-o", out},
-                                            (dir / "stdout").string(), (dir / "stderr").string());
+  const pid_t pid = fixtures::spawn_program(
+      MOUNTSCREEN_SCREEN_EXE, {"generate", kNominal, "-n", "50000000", "-q", "-o", out},
+      (dir / "stdout").string(), (dir / "stderr").string());
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   ASSERT_EQ(::kill(pid, number), 0);
   // Ended by signal N, reported as 128 + N (as a shell reports it).
@@ -91,9 +101,9 @@ TEST(GenerateCommand, AKilledRunsTemporaryIsRemovedByTheNextWrite) {
   const std::filesystem::path& dir = tmp.path();
   const fixtures::TempDir logs("gen-kill9-logs");  // the killed run's stdout and stderr
   const std::string out = (dir / "big.parquet").string();
-  const pid_t pid = fixtures::spawn_program(MOUNTSCREEN_SCREEN_EXE,
-                                            {"generate", kNominal, "-n", "50000000", "-q", "-o", out},
-                                            logs.file("stdout"), logs.file("stderr"));
+  const pid_t pid = fixtures::spawn_program(
+      MOUNTSCREEN_SCREEN_EXE, {"generate", kNominal, "-n", "50000000", "-q", "-o", out},
+      logs.file("stdout"), logs.file("stderr"));
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   ASSERT_EQ(::kill(pid, SIGKILL), 0);
   EXPECT_EQ(fixtures::wait_exit_code(pid, std::chrono::seconds(60)), 128 + SIGKILL);
@@ -114,7 +124,8 @@ TEST(GenerateCommand, TheOutputFormatFollowsTheExtension) {
   const std::filesystem::path& dir = tmp.path();
   const std::string pq = (dir / "d.parquet").string(), csv = (dir / "d.csv").string();
   ASSERT_EQ(fixtures::run_screen({"generate", kNominal, "-n", "40", "-q", "-o", pq}).exit_code, 0);
-  const auto r = fixtures::run_screen({"generate", kNominal, "-n", "40", "--threads", "1", "-o", csv});
+  const auto r =
+      fixtures::run_screen({"generate", kNominal, "-n", "40", "--threads", "1", "-o", csv});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("; 1 thread)"), std::string::npos) << r.out;
   // The CSV holds what the Parquet file holds: `screen convert` of the Parquet file to
@@ -126,7 +137,8 @@ TEST(GenerateCommand, TheOutputFormatFollowsTheExtension) {
   EXPECT_EQ(text.rfind("id,engine_kx,", 0), 0u) << text.substr(0, 40);
   EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 41);
   // Neither .parquet nor .csv: exit 2 before any work, nothing written.
-  const auto bad = fixtures::run_screen({"generate", kNominal, "-n", "40", "-q", "-o", (dir / "d.txt").string()});
+  const auto bad = fixtures::run_screen(
+      {"generate", kNominal, "-n", "40", "-q", "-o", (dir / "d.txt").string()});
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("error[unknown-output-format]"), std::string::npos) << bad.err;
   std::size_t files = 0;

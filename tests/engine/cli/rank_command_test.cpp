@@ -23,7 +23,8 @@ struct Dir {
 std::string generated(const Dir& d, int rows) {
   const std::string src = MOUNTSCREEN_SOURCE_DIR;
   const std::string data = (d.path / "d.parquet").string();
-  const auto r = run_screen({"generate", src + "/datasets/nominal.toml", "-n", std::to_string(rows), "-q", "-o", data});
+  const auto r = run_screen(
+      {"generate", src + "/datasets/nominal.toml", "-n", std::to_string(rows), "-q", "-o", data});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return data;
 }
@@ -32,7 +33,8 @@ TEST(RankCommand, JsonEntriesHaveTheDocumentedShapeAndMatchScreeningTheirRule) {
   Dir d;
   const std::string data = generated(d, 1500);
   const std::string bench = std::string(MOUNTSCREEN_SOURCE_DIR) + "/rules/benchmark.req";
-  const auto r = run_screen({"rank", data, "--match-included", bench, "--format", "json", "--top", "5"});
+  const auto r =
+      run_screen({"rank", data, "--match-included", bench, "--format", "json", "--top", "5"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["columns"].size(), 5u);
@@ -56,7 +58,8 @@ TEST(RankCommand, JsonEntriesHaveTheDocumentedShapeAndMatchScreeningTheirRule) {
   EXPECT_EQ(sj["limit"]["RPI"], top["limit"]["RPI"]);
   EXPECT_EQ(sj["limit"]["value"], j["limit"]["value"]);
   // Symmetric Gamma entries are one entry with a twin.
-  const auto all = nlohmann::json::parse(run_screen({"rank", data, "--fraction", "0.5", "--format", "json", "--top", "1000"}).out);
+  const auto all = nlohmann::json::parse(
+      run_screen({"rank", data, "--fraction", "0.5", "--format", "json", "--top", "1000"}).out);
   bool twin = false;
   for (const auto& e : all["columns"]) twin = twin || !e["twins"].empty();
   EXPECT_TRUE(twin);

@@ -86,7 +86,8 @@ TEST(ScreenCommand, ScatterColumnsAreCheckedAgainstTheDatasetBeforeScreening) {
   // dataset is opened), so its error is the one reported and nothing is written.
   const auto bad_rules = d.file("bad.req", "require a: EA_CG_z <= Gama[5][1][5]\n");
   const std::string html = (d.path / "out.html").string(), why = (d.path / "why.csv").string();
-  const auto r = run_screen({bad_rules, kData, "--report", html, "--explain", why, "--scatter", "EA_CG_z,VDV", "--scatter", "Gama_5_1_5,EA_CG_z"});
+  const auto r = run_screen({bad_rules, kData, "--report", html, "--explain", why, "--scatter",
+                             "EA_CG_z,VDV", "--scatter", "Gama_5_1_5,EA_CG_z"});
   EXPECT_EQ(r.exit_code, 2);
   // Positioned in the command line: line 2 = the second --scatter, column 11 = after "--scatter ".
   EXPECT_NE(r.err.find("command line:2:11: error[report-unknown-column]: no column 'Gama_5_1_5' in " + kData),
@@ -100,7 +101,8 @@ TEST(ScreenCommand, ScatterColumnsAreCheckedAgainstTheDatasetBeforeScreening) {
 
   const auto good = d.file("good.req", "require line: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\n");
   // Both names wrong, in the rule language's spelling: both reported, each suggested as typed.
-  const auto two = run_screen({good, kData, "--report", html, "--scatter", "Gama[5][1][5],EA_CG_zz"});
+  const auto two =
+      run_screen({good, kData, "--report", html, "--scatter", "Gama[5][1][5],EA_CG_zz"});
   EXPECT_EQ(two.exit_code, 2);
   EXPECT_NE(two.err.find("command line:1:11: error[report-unknown-column]: no column 'Gama[5][1][5]'"), std::string::npos)
       << two.err;
@@ -116,7 +118,8 @@ TEST(ScreenCommand, ScatterColumnsAreCheckedAgainstTheDatasetBeforeScreening) {
   }
   EXPECT_FALSE(fs::exists(html));
   // Every spelling of the same column is accepted, blanks around the names too.
-  const auto ok = run_screen({good, kData, "--report", html, "--scatter", " Gamma[5][1][5] , EA_CG_z", "--scatter", "Gamma_RY_TX_RY,VDV"});
+  const auto ok = run_screen({good, kData, "--report", html, "--scatter",
+                              " Gamma[5][1][5] , EA_CG_z", "--scatter", "Gamma_RY_TX_RY,VDV"});
 #if MOUNTSCREEN_HAVE_REPORT
   EXPECT_EQ(ok.exit_code, 0) << ok.err;
   EXPECT_TRUE(fs::exists(html));
@@ -282,35 +285,42 @@ TEST(TuneCommand, IncludedAndMatchGoalsAreMetExactly) {
   Dir d;
   const auto rules = d.file("line.req", "param m = 1250\nparam q = 0\nrequire line: EA_CG_z <= m * Gamma[5][1][5] + q\n");
   const auto ref = d.file("ref.req", "require ea: EA_CG_z <= 400\n");
-  const auto t = run_screen({"tune", rules, kData, "--param", "q", "--included", "1000", "--format", "json"});
+  const auto t =
+      run_screen({"tune", rules, kData, "--param", "q", "--included", "1000", "--format", "json"});
   ASSERT_EQ(t.exit_code, 0) << t.err;
   const double q = nlohmann::json::parse(t.out)["best"]["params"]["q"].get<double>();
   // Independent check: screening with that q includes exactly 1000 setups.
   const auto s = run_screen({rules, kData, "--set", "q=" + fmt_double(q), "--format", "json"});
   EXPECT_EQ(nlohmann::json::parse(s.out)["n_included"], 1000);
 
-  const auto m = run_screen({"tune", rules, kData, "--param", "q", "--match-switchover", ref, "--format", "json"});
+  const auto m = run_screen(
+      {"tune", rules, kData, "--param", "q", "--match-switchover", ref, "--format", "json"});
   ASSERT_EQ(m.exit_code, 0) << m.err;
   const auto mj = nlohmann::json::parse(m.out);
   const auto refj = nlohmann::json::parse(run_screen({ref, kData, "--format", "json"}).out);
   const auto tuned = nlohmann::json::parse(
-      run_screen({rules, kData, "--set", "q=" + fmt_double(mj["best"]["params"]["q"].get<double>()), "--format", "json"}).out);
+      run_screen({rules, kData, "--set", "q=" + fmt_double(mj["best"]["params"]["q"].get<double>()),
+                  "--format", "json"})
+          .out);
   EXPECT_EQ(tuned["switch_over"]["value"], refj["switch_over"]["value"]);
 }
 
 TEST(TuneCommand, MinRpiIsNoWorseThanAnyScannedValue) {
   Dir d;
   const auto rules = d.file("line.req", "param q = 0\nrequire line: EA_CG_z <= 1250 * Gamma[5][1][5] + q\n");
-  const auto t = run_screen({"tune", rules, kData, "--param", "q", "--min-rpi", "--limit", "4.5", "--format", "json"});
+  const auto t = run_screen(
+      {"tune", rules, kData, "--param", "q", "--min-rpi", "--limit", "4.5", "--format", "json"});
   ASSERT_EQ(t.exit_code, 0) << t.err;
   const double best = nlohmann::json::parse(t.out)["best"]["RPI"].get<double>();
   for (double q : {-400.0, -100.0, 0.0, 100.0, 300.0, 600.0}) {
-    const auto s = run_screen({rules, kData, "--limit", "4.5", "--set", "q=" + fmt_double(q), "--format", "json"});
+    const auto s = run_screen(
+        {rules, kData, "--limit", "4.5", "--set", "q=" + fmt_double(q), "--format", "json"});
     EXPECT_LE(best, nlohmann::json::parse(s.out)["limit"]["RPI"].get<double>() + 1e-15) << q;
   }
   // Two params: scan m, solve q.
   const auto two = d.file("two.req", "param m = 1250\nparam q = 0\nrequire line: EA_CG_z <= m * Gamma[5][1][5] + q\n");
-  const auto s2 = run_screen({"tune", two, kData, "--param", "m=1000:1500:3", "--param", "q", "--min-rpi", "--limit", "4.5", "--format", "json"});
+  const auto s2 = run_screen({"tune", two, kData, "--param", "m=1000:1500:3", "--param", "q",
+                              "--min-rpi", "--limit", "4.5", "--format", "json"});
   ASSERT_EQ(s2.exit_code, 0) << s2.err;
   EXPECT_EQ(nlohmann::json::parse(s2.out)["scan"].size(), 3u);
   EXPECT_EQ(run_screen({"tune", two, kData, "--param", "qq", "--min-rpi"}).exit_code, 2);
@@ -329,8 +339,11 @@ TEST(ShippedRules, RunOnAGeneratedDataset) {
   const std::filesystem::path& dir = tmp.path();
   const std::string src = MOUNTSCREEN_SOURCE_DIR;
   const std::string data = (dir / "d.parquet").string();
-  ASSERT_EQ(run_screen({"generate", src + "/datasets/nominal.toml", "-n", "400", "-q", "-o", data}).exit_code, 0);
-  const auto r = run_screen({"compare", src + "/rules/benchmark.req", src + "/rules/new.req", data, "--limit-from", src + "/rules/benchmark.req", "--format", "json"});
+  ASSERT_EQ(run_screen({"generate", src + "/datasets/nominal.toml", "-n", "400", "-q", "-o", data})
+                .exit_code,
+            0);
+  const auto r = run_screen({"compare", src + "/rules/benchmark.req", src + "/rules/new.req", data,
+                             "--limit-from", src + "/rules/benchmark.req", "--format", "json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["rule_sets"].size(), 2u);
   EXPECT_EQ(run_screen({"check", src + "/rules/new.req", data}).exit_code, 0);

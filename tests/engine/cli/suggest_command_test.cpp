@@ -16,10 +16,14 @@ TEST(SuggestCommand, WhatItPrintsForTheWinnerIsWhatCompareOfTheWrittenFilePrints
   const std::filesystem::path& dir = tmp.path();
   const std::string src = MOUNTSCREEN_SOURCE_DIR;
   const std::string data = (dir / "d.parquet").string();
-  ASSERT_EQ(run_screen({"generate", src + "/datasets/nominal.toml", "-n", "3000", "-q", "-o", data}).exit_code, 0);
+  ASSERT_EQ(run_screen({"generate", src + "/datasets/nominal.toml", "-n", "3000", "-q", "-o", data})
+                .exit_code,
+            0);
   const std::string bench = src + "/rules/benchmark.req";
   const std::string out = (dir / "suggested.req").string();
-  const auto s = run_screen({"suggest", data, "--match-included", bench, "--top", "8", "--bootstrap", "20", "-o", out, "--report", (dir / "r.html").string()});
+  const auto s =
+      run_screen({"suggest", data, "--match-included", bench, "--top", "8", "--bootstrap", "20",
+                  "-o", out, "--report", (dir / "r.html").string()});
   ASSERT_EQ(s.exit_code, 0) << s.err;
   const auto c = run_screen({"compare", bench, out, data, "--limit-from", bench});
   ASSERT_EQ(c.exit_code, 0) << c.err;
@@ -32,21 +36,24 @@ TEST(SuggestCommand, WhatItPrintsForTheWinnerIsWhatCompareOfTheWrittenFilePrints
   EXPECT_NE(text.find("\nparam q = "), std::string::npos) << text;
   EXPECT_NE(text.find(" m * "), std::string::npos) << text;
   EXPECT_NE(text.find(" + q\n"), std::string::npos) << text;
-  const auto t = run_screen({"tune", out, data, "--param", "q", "--match-included", bench, "--format", "json"});
+  const auto t = run_screen(
+      {"tune", out, data, "--param", "q", "--match-included", bench, "--format", "json"});
   EXPECT_EQ(t.exit_code, 0) << t.err;
   // The report has the ranking and the two histograms.
   const std::string html = fixtures::read_file(dir / "r.html");
   EXPECT_NE(html.find("id=\"ranking\""), std::string::npos);
   EXPECT_NE(html.find("\"ranking\":"), std::string::npos);
   // JSON: the candidates and the winner on each part.
-  const auto j = run_screen({"suggest", data, "--match-included", bench, "--top", "6", "--bootstrap", "0", "--format", "json"});
+  const auto j = run_screen({"suggest", data, "--match-included", bench, "--top", "6",
+                             "--bootstrap", "0", "--format", "json"});
   ASSERT_EQ(j.exit_code, 0) << j.err;
   const auto js = nlohmann::json::parse(j.out);
   EXPECT_FALSE(js["candidates"].empty());
   for (const char* part : {"search", "check", "whole"}) EXPECT_TRUE(js["winner"].contains(part)) << part;
   EXPECT_EQ(js["winner"]["whole"]["n_included"], js["winner"]["whole"]["reference"]["n_included"]);
   // The shipped rules/suggested.req keeps binding to what `screen generate` writes.
-  const auto shipped = run_screen({"compare", bench, src + "/rules/suggested.req", data, "--limit-from", bench, "--format", "json"});
+  const auto shipped = run_screen({"compare", bench, src + "/rules/suggested.req", data,
+                                   "--limit-from", bench, "--format", "json"});
   EXPECT_EQ(shipped.exit_code, 0) << shipped.err;
 }
 

@@ -42,7 +42,8 @@ TEST_F(Tune, ImpossibleCountsNameTheGoalAndThePossibleRange) {
   ASSERT_GT(e, 0);
   ASSERT_LT(e, 3000);
   const auto two = file("two.req", "param q = 0\nrequire ea: EA_CG_z <= 700\nrequire line: EA_CG_z <= 1250 * Gamma[5][1][5] + q\n");
-  const auto r = run_screen({"tune", two, kData, "--param", "q", "--included", std::to_string(e + 1)});
+  const auto r =
+      run_screen({"tune", two, kData, "--param", "q", "--included", std::to_string(e + 1)});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(std::to_string(e) + " of the valid setups pass the other requirements, so q can include 0 to " +
                        std::to_string(e)),
@@ -54,7 +55,8 @@ TEST_F(Tune, ImpossibleCountsNameTheGoalAndThePossibleRange) {
 
 TEST_F(Tune, JsonLimitIsAnObjectAsInTheScreenReport) {
   const auto line = file("line.req", "param q = 95.7\nrequire line: EA_CG_z <= 1250 * Gamma[5][1][5] + q\n");
-  const auto t = run_screen({"tune", line, kData, "--param", "q", "--included", "1000", "--format", "json"});
+  const auto t =
+      run_screen({"tune", line, kData, "--param", "q", "--included", "1000", "--format", "json"});
   ASSERT_EQ(t.exit_code, 0) << t.err;
   const auto limit = nlohmann::json::parse(t.out)["best"]["limit"];
   ASSERT_TRUE(limit.is_object()) << limit;

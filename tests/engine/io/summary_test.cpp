@@ -27,7 +27,8 @@ Table small_table() {
   t.num_rows = 4;
   t.columns.push_back({make_descriptor("d", ValueType::float64, true),
                        std::vector<double>{1.5, std::numeric_limits<double>::quiet_NaN(),
-                                           std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()},
+                                           std::numeric_limits<double>::infinity(),
+                                           std::numeric_limits<double>::quiet_NaN()},
                        {1, 1, 1, 0}});
   t.columns.push_back({make_descriptor("i", ValueType::int64, false),
                        std::vector<std::int64_t>{std::numeric_limits<std::int64_t>::max(),

@@ -45,7 +45,9 @@ TEST(Table, StringVectorStoresBytes) {
 
 TEST(Table, AppendRowsMergesValidity) {
   Column a{make_descriptor("x", ValueType::float64, true), std::vector<double>{1, 2}, {}};
-  Column b{make_descriptor("x", ValueType::float64, true), std::vector<double>{3, std::numeric_limits<double>::quiet_NaN()}, {1, 0}};
+  Column b{make_descriptor("x", ValueType::float64, true),
+           std::vector<double>{3, std::numeric_limits<double>::quiet_NaN()},
+           {1, 0}};
   append_rows(a, b);
   EXPECT_EQ(a.size(), 4u);
   EXPECT_EQ(a.validity, (std::vector<std::uint8_t>{1, 1, 1, 0}));
@@ -60,8 +62,9 @@ TEST(Table, AppendRowsMergesValidity) {
 TEST(Table, SliceRowsCopiesARangeWithItsValidity) {
   Table t;
   t.num_rows = 4;
-  t.columns.push_back(
-      {make_descriptor("x", ValueType::float64, true), std::vector<double>{1, 2, 3, std::numeric_limits<double>::quiet_NaN()}, {1, 1, 1, 0}});
+  t.columns.push_back({make_descriptor("x", ValueType::float64, true),
+                       std::vector<double>{1, 2, 3, std::numeric_limits<double>::quiet_NaN()},
+                       {1, 1, 1, 0}});
   StringVector s;
   for (const char* v : {"a", "bb", "", "d"}) s.push_back(v);
   t.columns.push_back({make_descriptor("s", ValueType::string, false), s, {}});

@@ -33,8 +33,10 @@ struct Fixture {
   screen::Dataset data = screen::Dataset::open(kMcLike);
   expr::RuleSet line = screen::load_rules(
       write_text(dir.string(), "line.req", "metric VDV\nrequire line: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\n"), data);
-  expr::RuleSet two = screen::load_rules(
-      write_text(dir.string(), "two.req", "require a: EA_CG_z <= 400\nrequire b: Gamma[1][1][1] < 0.3\n"), data);
+  expr::RuleSet two =
+      screen::load_rules(write_text(dir.string(), "two.req",
+                                    "require a: EA_CG_z <= 400\nrequire b: Gamma[1][1][1] < 0.3\n"),
+                         data);
 
   std::string render(const std::vector<const expr::RuleSet*>& sets, const ReportOptions& o = {}) {
     const screen::ScreenRun run = screen::run_screen(sets, data, screen::LimitSpec{});

@@ -139,7 +139,8 @@ TEST(GoldenRules, EveryCase) {
       }
       const fixtures::RunResult cli = fixtures::run_screen({req, csv});
       EXPECT_EQ(cli.exit_code, 2) << cli.err;
-      EXPECT_NE(cli.err.find(req + ":" + pos + ": error[" + code + "]"), std::string::npos) << cli.err;
+      EXPECT_NE(cli.err.find(req + ":" + pos + ": error[" + code + "]"), std::string::npos)
+          << cli.err;
       continue;
     }
     const expr::RuleSet rs = load_rules(req, data);

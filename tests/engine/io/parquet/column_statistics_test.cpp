@@ -90,7 +90,8 @@ TEST(ColumnStatistics, ZeroSignsAndEmptyColumns) {
   const Statistics z = ColumnStatistics::of(doubles({0.0, -0.0}), 2).footer();
   EXPECT_TRUE(std::signbit(decode<double>(z.min_value)));
   EXPECT_FALSE(std::signbit(decode<double>(z.max_value)));
-  const Statistics none = ColumnStatistics::of(doubles({std::numeric_limits<double>::quiet_NaN()}, {0}), 1).footer();
+  const Statistics none =
+      ColumnStatistics::of(doubles({std::numeric_limits<double>::quiet_NaN()}, {0}), 1).footer();
   EXPECT_FALSE(none.min_value.has_value());
   EXPECT_EQ(none.null_count, 1);
   EXPECT_FALSE(ColumnStatistics::of(doubles({}), 0).footer().min_value.has_value());
