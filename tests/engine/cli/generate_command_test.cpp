@@ -96,11 +96,16 @@ INSTANTIATE_TEST_SUITE_P(TermAndHup, GenerateSignal,
                          ::testing::Values(std::pair{"TERM", SIGTERM}, std::pair{"HUP", SIGHUP}),
                          [](const auto& p) { return std::string(p.param.first); });
 
-TEST(GenerateCommand, AKilledRunsTemporaryIsRemovedByTheNextWrite) {
+// A run killed outright (-9) leaves its temporaries; the next write of the same target
+// removes them. For CSV the run's Parquet intermediate (and its own temporary) too.
+class GenerateKilled : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(GenerateKilled, ItsTemporariesAreRemovedByTheNextWrite) {
+  const std::string name = GetParam();
   const fixtures::TempDir tmp("gen-kill9");
   const std::filesystem::path& dir = tmp.path();
   const fixtures::TempDir logs("gen-kill9-logs");  // the killed run's stdout and stderr
-  const std::string out = (dir / "big.parquet").string();
+  const std::string out = (dir / name).string();
   const pid_t pid = fixtures::spawn_program(
       MOUNTSCREEN_SCREEN_EXE, {"generate", kNominal, "-n", "50000000", "-q", "-o", out},
       logs.file("stdout"), logs.file("stderr"));
@@ -109,15 +114,17 @@ TEST(GenerateCommand, AKilledRunsTemporaryIsRemovedByTheNextWrite) {
   EXPECT_EQ(fixtures::wait_exit_code(pid, std::chrono::seconds(60)), 128 + SIGKILL);
   std::size_t temporaries = 0;
   for (const auto& e : fs::directory_iterator(dir))
-    temporaries += e.path().filename().string().rfind("big.parquet.tmp-", 0) == 0;
-  ASSERT_EQ(temporaries, 1U) << "the premise: kill -9 leaves the temporary";
+    temporaries += e.path().filename().string().rfind(name + ".tmp-", 0) == 0;
+  ASSERT_GE(temporaries, 1U) << "the premise: kill -9 leaves the temporary";
   const auto r = fixtures::run_screen({"generate", kNominal, "-n", "200", "-q", "-o", out});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
-  std::sort(names.begin(), names.end());
-  EXPECT_EQ(names, (std::vector<std::string>{"big.parquet"}));
+  EXPECT_EQ(names, (std::vector<std::string>{name}));
 }
+
+INSTANTIATE_TEST_SUITE_P(ParquetAndCsv, GenerateKilled, ::testing::Values("big.parquet", "big.csv"),
+                         [](const auto& p) { return std::string(p.param).substr(4); });
 
 TEST(GenerateCommand, TheOutputFormatFollowsTheExtension) {
   const fixtures::TempDir tmp("gen-csv");

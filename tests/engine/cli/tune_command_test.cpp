@@ -88,7 +88,7 @@ TEST_F(Tune, BindingErrorsAreReportedWithASyntaxError) {
   // Line 2 does not parse; line 3 parses and names a column the data lack: both are
   // reported, as `screen` reports them.
   const auto rules = file("bad.req", "param q = 0\nrequire a: EA_CG_z <=\nrequire b: EA_CG_Q <= q\n");
-  const auto r = run_screen("tune '" + rules + "' '" + kData + "' --param q --included 100");
+  const auto r = run_screen({"tune", rules, kData, "--param", "q", "--included", "100"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bad.req:2:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("bad.req:3:12: error[unknown-name]"), std::string::npos) << r.err;
