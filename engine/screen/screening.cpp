@@ -206,7 +206,7 @@ std::string scan_text(const ScanStats& s, int passes) {
   if (passes > 1) {
     out += fmt::format(
         "Scan      {} passes: the first row group was no fair sample of the metric (sorted rows?), "
-        "so the data were read again, keeping every row\n",
+        "so the data were read again for the bins it missed\n",
         passes);
   }
   if (s.chunks_skipped == 0 && s.decided == 0) return out;
