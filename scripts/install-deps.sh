@@ -11,6 +11,7 @@ packages=(
   libboost-dev libeigen3-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev tao-pegtl-dev
   libzstd-dev libsnappy-dev liblz4-dev libbrotli-dev zlib1g-dev
+  libopenmpi-dev openmpi-bin
   python3 python3-numpy python3-scipy python3-pandas
   chromium
 )

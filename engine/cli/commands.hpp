@@ -9,6 +9,8 @@
 #include <functional>
 #include <string>
 
+#include "engine/dist/reducer.hpp"
+
 namespace mountscreen::cli {
 
 inline constexpr int kExitOk = 0;
@@ -32,6 +34,8 @@ inline std::string count_of(std::uint64_t n, const std::string& singular,
 // Filled by the subcommand that was selected on the command line.
 struct Dispatch {
   std::function<int()> run;
+  // The ranks of this run (main owns it): one process, or one rank of an MPI run.
+  dist::Reducer* reducer = nullptr;
 };
 
 void add_analyze_command(CLI::App& app, Dispatch& dispatch);

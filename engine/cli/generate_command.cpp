@@ -1,5 +1,8 @@
-// `screen generate SETUP.toml [-n N] [--seed S] [--method M] [-o OUT.parquet|OUT.csv]
-//                  [--threads T] [--rows B:E] [--compression C] [--row-group-size R] [--quiet]`
+// `screen generate SETUP.toml [-n N] [--seed S] [--method M] [-o OUT.parquet|OUT.csv|OUT/]
+//                  [--parts K] [--threads T] [--rows B:E] [--compression C]
+//                  [--row-group-size R] [--quiet]`
+// With --parts, or as one rank of several under mpirun, OUT is the directory of a
+// partitioned dataset (engine/generate/parts.hpp).
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -12,6 +15,7 @@
 #include "engine/cli/commands.hpp"
 #include "engine/cli/output_format.hpp"
 #include "engine/generate/generator.hpp"
+#include "engine/generate/parts.hpp"
 #include "engine/io/atomic_file.hpp"
 #include "engine/io/parquet/reader.hpp"
 #include "engine/model/setup_file.hpp"
@@ -20,7 +24,6 @@ namespace mountscreen::cli {
 
 namespace {
 
-
 struct GenerateCliOptions {
   std::string setup_path;
   std::string output;
@@ -28,6 +31,7 @@ struct GenerateCliOptions {
   std::optional<std::uint64_t> seed;
   std::string method;
   std::string rows;
+  std::uint64_t parts = 0;  // 0: one file, or one part per rank under mpirun
   int threads = 0;
   std::string compression = "zstd";
   std::size_t row_group_rows = 32 * 1024;
@@ -54,7 +58,8 @@ class ProgressBar {
     const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
     const double eta = rate > 0 ? static_cast<double>(total - done) / rate : 0.0;
     constexpr int kWidth = 30;
-    const int filled = static_cast<int>(kWidth * static_cast<double>(done) / static_cast<double>(total));
+    const int filled =
+        static_cast<int>(kWidth * static_cast<double>(done) / static_cast<double>(total));
     fmt::print(stderr, "\r[{:=<{}}{:<{}}] {}/{}  {:.0f} setups/s  ETA {:.1f} s   ", "", filled, "",
                kWidth - filled, done, total, rate, eta);
     if (done == total) fmt::print(stderr, "\n");
@@ -80,31 +85,55 @@ void copy_as_csv(const std::string& from, const std::string& to) {
   csv.close();
 }
 
-int run(const GenerateCliOptions& opt) {
-  const Setup setup = load_setup_file(opt.setup_path);
-  if (!opt.quiet) std::fputs(mountscreen::render_text(setup.warnings, setup.source_text).c_str(), stderr);
-  SamplingSpec spec = setup.sampling;
-  if (opt.n) {
-    if (*opt.n == 0) throw InputError(usage_error("-n must be at least 1", "give the number of setups to sample"));
-    spec.n = *opt.n;
-  }
-  if (opt.seed) spec.seed = *opt.seed;
-  if (opt.method == "mc") spec.method = SamplingMethod::mc;
-  if (opt.method == "lhs") spec.method = SamplingMethod::lhs;
-  if (opt.method == "sobol") spec.method = SamplingMethod::sobol;
+// Defined below `run`, which hands partitioned output to it.
+int run_parts(const GenerateCliOptions& opt, const Setup& setup, const SamplingSpec& spec,
+              const generate::Options& g, const std::string& out, dist::Reducer& reducer);
 
-  generate::Options g;
-  g.end = spec.n;
-  if (!opt.rows.empty()) {
-    const auto colon = opt.rows.find(':');
-    try {
-      if (colon == std::string::npos) throw std::invalid_argument("no colon");
-      g.begin = std::stoull(opt.rows.substr(0, colon));
-      g.end = std::stoull(opt.rows.substr(colon + 1));
-    } catch (const std::exception&) {
-      throw InputError(usage_error(fmt::format("--rows '{}' is not BEGIN:END", opt.rows),
-                                   "e.g. --rows 0:50000 writes the first 50000 setups of the design"));
+void print_counts(const generate::Summary& s) {
+  for (int st = 0; st < kStatusCount; ++st) {
+    if (s.rows_by_status[st] > 0 || st == 0) {
+      fmt::print("  {:<16} {}\n", to_string(static_cast<Status>(st)), s.rows_by_status[st]);
     }
+  }
+  fmt::print("  time {:.2f} s, {:.0f} setups/s\n", s.seconds,
+             s.seconds > 0 ? static_cast<double>(s.rows) / s.seconds : 0.0);
+}
+
+int run(const GenerateCliOptions& opt, dist::Reducer& reducer) {
+  const bool first_rank = reducer.rank() == 0;
+  Setup setup;
+  SamplingSpec spec;
+  generate::Options g;
+  // Bad input fails on every rank alike: settled, so that rank 0 alone prints it.
+  reducer.settled([&] {
+    setup = load_setup_file(opt.setup_path);
+    spec = setup.sampling;
+    if (opt.n) {
+      if (*opt.n == 0)
+        throw InputError(
+            usage_error("-n must be at least 1", "give the number of setups to sample"));
+      spec.n = *opt.n;
+    }
+    if (opt.seed) spec.seed = *opt.seed;
+    if (opt.method == "mc") spec.method = SamplingMethod::mc;
+    if (opt.method == "lhs") spec.method = SamplingMethod::lhs;
+    if (opt.method == "sobol") spec.method = SamplingMethod::sobol;
+    g.end = spec.n;
+    if (!opt.rows.empty()) {
+      const auto colon = opt.rows.find(':');
+      try {
+        if (colon == std::string::npos) throw std::invalid_argument("no colon");
+        g.begin = std::stoull(opt.rows.substr(0, colon));
+        g.end = std::stoull(opt.rows.substr(colon + 1));
+      } catch (const std::exception&) {
+        throw InputError(
+            usage_error(fmt::format("--rows '{}' is not BEGIN:END", opt.rows),
+                        "e.g. --rows 0:50000 writes the first 50000 setups of the design"));
+      }
+    }
+  });
+  if (!opt.quiet && first_rank) {
+    std::fputs(mountscreen::render_text(setup.warnings, setup.source_text).c_str(), stderr);
   }
   exec::Executor executor(opt.threads);
   g.executor = &executor;
@@ -114,16 +143,14 @@ int run(const GenerateCliOptions& opt) {
                                               : io::parquet::Compression::zstd;
   g.program_version = MOUNTSCREEN_VERSION;
   const bool tty = ::isatty(STDERR_FILENO) != 0;
-  ProgressBar bar(tty && !opt.quiet);
+  ProgressBar bar(tty && !opt.quiet && first_rank);
   g.progress = [&](std::uint64_t done, std::uint64_t total) { bar.update(done, total); };
 
   std::string out = opt.output;
-  if (out.empty()) out = std::filesystem::path(opt.setup_path).replace_extension(".parquet").string();
-  // CSV: the Parquet dataset is generated beside the target, then copied into it.
-  const bool csv = table_format(out, "-o") == TableFormat::csv;
-  const std::string dataset = csv ? io::intermediate_path(out, "generated.parquet") : out;
-
-  if (spec.method == SamplingMethod::sobol && (spec.n & (spec.n - 1)) != 0 && !opt.quiet) {
+  if (out.empty())
+    out = std::filesystem::path(opt.setup_path).replace_extension(".parquet").string();
+  if (spec.method == SamplingMethod::sobol && (spec.n & (spec.n - 1)) != 0 && !opt.quiet &&
+      first_rank) {
     std::uint64_t p = 1;
     while (p < spec.n) p <<= 1;
     fmt::print(stderr,
@@ -131,6 +158,10 @@ int run(const GenerateCliOptions& opt) {
                "(n = {}; try {} or {})\n",
                spec.n, p >> 1, p);
   }
+  if (opt.parts > 0 || reducer.size() > 1) return run_parts(opt, setup, spec, g, out, reducer);
+  // CSV: the Parquet dataset is generated beside the target, then copied into it.
+  const bool csv = table_format(out, "-o") == TableFormat::csv;
+  const std::string dataset = csv ? io::intermediate_path(out, "generated.parquet") : out;
 
   // Ctrl-C, SIGTERM and SIGHUP end the program and remove the temporary (main.cpp).
   const generate::Summary s = generate::generate(setup, spec, dataset, g);
@@ -140,13 +171,40 @@ int run(const GenerateCliOptions& opt) {
     fmt::print("wrote {} ({} [{}, {}) of {} {} setups, seed {}; {})\n", out,
                count_of(s.rows, "row"), g.begin, g.end, spec.n, to_string(spec.method), spec.seed,
                count_of(static_cast<std::uint64_t>(s.threads), "thread"));
-    for (int st = 0; st < kStatusCount; ++st) {
-      if (s.rows_by_status[st] > 0 || st == 0) {
-        fmt::print("  {:<16} {}\n", to_string(static_cast<Status>(st)), s.rows_by_status[st]);
-      }
+    print_counts(s);
+  }
+  return kExitOk;
+}
+
+int run_parts(const GenerateCliOptions& opt, const Setup& setup, const SamplingSpec& spec,
+              const generate::Options& g, const std::string& out, dist::Reducer& reducer) {
+  reducer.settled([&] {
+    if (out.ends_with(".csv")) {
+      throw InputError(usage_error(
+          fmt::format(
+              "a partitioned dataset is a directory of Parquet parts, not the CSV file '{}'", out),
+          "give -o DIRECTORY (convert the dataset to CSV afterwards with `screen convert DIRECTORY "
+          "OUT.csv`)"));
     }
-    fmt::print("  time {:.2f} s, {:.0f} setups/s\n", s.seconds,
-               s.seconds > 0 ? static_cast<double>(s.rows) / s.seconds : 0.0);
+    std::error_code ec;
+    if (std::filesystem::exists(out, ec) && !std::filesystem::is_directory(out, ec)) {
+      throw InputError(
+          usage_error(fmt::format("'{}' is a file; a partitioned dataset is a directory", out),
+                      "give -o a directory that does not exist yet or holds a dataset"));
+    }
+  });
+  generate::PartsOptions p;
+  p.parts = opt.parts;
+  p.provenance = {{"version", MOUNTSCREEN_VERSION}};
+  const generate::PartsSummary s = generate::generate_parts(setup, spec, out, g, p, reducer);
+  if (!opt.quiet && reducer.rank() == 0) {
+    fmt::print("wrote {} ({}, {} [{}, {}) of {} {} setups, seed {}; {})\n", out,
+               count_of(s.parts, "part"), count_of(s.total.rows, "row"), g.begin,
+               g.end == 0 ? spec.n : g.end, spec.n, to_string(spec.method), spec.seed,
+               reducer.size() > 1
+                   ? count_of(static_cast<std::uint64_t>(reducer.size()), "rank")
+                   : count_of(static_cast<std::uint64_t>(s.total.threads), "thread"));
+    print_counts(s.total);
   }
   return kExitOk;
 }
@@ -157,21 +215,30 @@ void add_generate_command(CLI::App& app, Dispatch& dispatch) {
   auto opt = std::make_shared<GenerateCliOptions>();
   CLI::App* sub = app.add_subcommand(
       "generate", "Sample setups around a nominal design, analyse each, write a Parquet dataset");
-  sub->add_option("setup", opt->setup_path, "Setup file with an optional [sampling] table")->required();
+  sub->add_option("setup", opt->setup_path, "Setup file with an optional [sampling] table")
+      ->required();
   sub->add_option("-o,--output", opt->output,
-                  "Output file, OUT.parquet or OUT.csv (default: SETUP with .parquet)");
+                  "Output file, OUT.parquet or OUT.csv, or with --parts the directory OUT "
+                  "(default: SETUP with .parquet)");
   sub->add_option("-n", opt->n, "Number of setups in the design (overrides [sampling] n)");
   sub->add_option("--seed", opt->seed, "Seed (overrides [sampling] seed)");
   sub->add_option("--method", opt->method, "mc, lhs or sobol (overrides [sampling] method)")
       ->check(CLI::IsMember({"mc", "lhs", "sobol"}));
   sub->add_option("--rows", opt->rows, "Write only rows BEGIN:END of the design (for pieces)");
+  sub->add_option("--parts", opt->parts,
+                  "Write a partitioned dataset: OUT is a directory of K part files and a manifest "
+                  "(default under mpirun: one part per rank)")
+      ->check(CLI::PositiveNumber);
   add_threads_option(sub, opt->threads);
   sub->add_option("--compression", opt->compression, "zstd (default), snappy or none")
       ->check(CLI::IsMember({"zstd", "snappy", "none"}));
-  sub->add_option("--row-group-size", opt->row_group_rows, "Rows per Parquet row group (default 32768)")
+  sub->add_option("--row-group-size", opt->row_group_rows,
+                  "Rows per Parquet row group (default 32768)")
       ->check(CLI::PositiveNumber);
   sub->add_flag("-q,--quiet", opt->quiet, "No progress bar, warnings or summary");
-  sub->callback([opt, &dispatch] { dispatch.run = [opt] { return run(*opt); }; });
+  sub->callback([opt, &dispatch] {
+    dispatch.run = [opt, &dispatch] { return run(*opt, *dispatch.reducer); };
+  });
 }
 
 }  // namespace mountscreen::cli

@@ -1,38 +1,43 @@
 #include <fmt/format.h>
 
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "engine/cli/commands.hpp"
 #include "engine/diag/diagnostic.hpp"
-#include "engine/io/atomic_file.hpp"
 #include "engine/diag/suggest.hpp"
+#include "engine/dist/launch.hpp"
+#include "engine/io/atomic_file.hpp"
 
 namespace {
 
 struct Command {
   const char* name;  // as the add function registers it
   void (*add)(CLI::App&, mountscreen::cli::Dispatch&);
+  // Whether the command works across the ranks of an MPI run (Dispatch::reducer); the
+  // others run on rank 0 alone, the other ranks exiting at once with status 0.
+  bool distributed = false;
 };
 
 // In the order `screen --help` lists them.
 constexpr Command kCommands[] = {
     {"analyze", mountscreen::cli::add_analyze_command},
-    {"run", mountscreen::cli::add_screen_command},
-    {"compare", mountscreen::cli::add_compare_command},
-    {"tune", mountscreen::cli::add_tune_command},
+    {"run", mountscreen::cli::add_screen_command, true},
+    {"compare", mountscreen::cli::add_compare_command, true},
+    {"tune", mountscreen::cli::add_tune_command, true},
     {"rank", mountscreen::cli::add_rank_command},
     {"suggest", mountscreen::cli::add_suggest_command},
     {"check", mountscreen::cli::add_check_command},
-    {"generate", mountscreen::cli::add_generate_command},
+    {"generate", mountscreen::cli::add_generate_command, true},
     {"schema", mountscreen::cli::add_schema_command},
     {"inspect", mountscreen::cli::add_inspect_command},
     {"convert", mountscreen::cli::add_convert_command},
@@ -77,20 +82,33 @@ mountscreen::Diagnostic unknown_command(const std::string& word) {
     d.message += fmt::format("; did you mean '{}'?", *m);
   }
   names.pop_back();
-  d.hint = fmt::format("the commands are {}; `screen help` describes them, and `screen RULES DATA` "
-                       "screens a dataset",
-                       fmt::join(names, ", "));
+  d.hint = fmt::format(
+      "the commands are {}; `screen help` describes them, and `screen RULES DATA` "
+      "screens a dataset",
+      fmt::join(names, ", "));
   return d;
 }
 
-}  // namespace
+// Prints the error of a run and returns its exit status. With several ranks, an error
+// every rank has (settled, dist/reducer.hpp) is printed by rank 0 alone; one that
+// only this rank has ends the whole run (MPI_Abort), lest the others wait for it.
+int report_error(mountscreen::dist::Reducer& reducer, bool distributed, const std::string& text,
+                 int status) {
+  if (distributed && reducer.size() > 1 && !reducer.error_settled()) {
+    fmt::print(stderr, "screen: rank {} of {}: {}", reducer.rank(), reducer.size(), text);
+    reducer.abort(status);
+  }
+  if (reducer.rank() == 0) std::fputs(text.c_str(), stderr);
+  return status;
+}
 
-int main(int argc, char** argv) {
+int run_program(int argc, char** argv, mountscreen::dist::Reducer& reducer) {
   using namespace mountscreen;
   CLI::App app{"screen: requirement screening for powertrain mount setups (mountscreen)"};
   app.set_version_flag("--version", std::string("screen (mountscreen) ") + MOUNTSCREEN_VERSION);
   app.require_subcommand(1);
   cli::Dispatch dispatch;
+  dispatch.reducer = &reducer;
 
   // `screen RULES DATA ...` is short for `screen run RULES DATA ...`: when the first
   // argument is neither an option nor a subcommand, insert `run`.
@@ -110,7 +128,10 @@ int main(int argc, char** argv) {
   }
   // Only the subcommand named is built (building all nine took about half a millisecond
   // of every short run); without one (--help, --version, nothing) all of them are.
+  bool distributed = false;
   if (const Command* named = args.empty() ? nullptr : find_command(args[0])) {
+    if (reducer.rank() != 0 && !named->distributed) return cli::kExitOk;
+    distributed = named->distributed;
     named->add(app, dispatch);
   } else {
     for (const Command& c : kCommands) c.add(app, dispatch);
@@ -140,13 +161,30 @@ int main(int argc, char** argv) {
   try {
     return dispatch.run ? dispatch.run() : cli::kExitBadInput;
   } catch (const InputError& e) {
-    std::fputs(render_text(e.diagnostics(), e.source_text()).c_str(), stderr);
+    return report_error(reducer, distributed, render_text(e.diagnostics(), e.source_text()),
+                        cli::kExitBadInput);
+  } catch (const RunError& e) {
+    return report_error(reducer, distributed, render_text(e.diagnostics()), cli::kExitFailure);
+  } catch (const std::exception& e) {
+    return report_error(reducer, distributed, fmt::format("screen: error: {}\n", e.what()),
+                        cli::kExitFailure);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace mountscreen;
+  // Under mpirun/srun the `screen` program becomes `screen-mpi` here (dist/launch.hpp).
+  std::unique_ptr<dist::Reducer> reducer;
+  try {
+    reducer = dist::start(argc, argv);
+  } catch (const InputError& e) {
+    std::fputs(render_text(e.diagnostics()).c_str(), stderr);
     return cli::kExitBadInput;
   } catch (const RunError& e) {
     std::fputs(render_text(e.diagnostics()).c_str(), stderr);
     return cli::kExitFailure;
-  } catch (const std::exception& e) {
-    fmt::print(stderr, "screen: error: {}\n", e.what());
-    return cli::kExitFailure;
   }
+  return run_program(argc, argv, *reducer);
 }

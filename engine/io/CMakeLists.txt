@@ -11,6 +11,7 @@ add_library(mountscreen_io
   table.cpp
   summary.cpp
   atomic_file.cpp
+  manifest.cpp
   parquet/thrift.cpp
   parquet/metadata.cpp
   parquet/footer.cpp
@@ -37,5 +38,5 @@ else()
 endif()
 target_link_libraries(mountscreen_io
   PUBLIC mountscreen_diag mountscreen_exec
-  PRIVATE mountscreen_fmt ${MOUNTSCREEN_CODECS} Threads::Threads mountscreen_options)
+  PRIVATE mountscreen_fmt nlohmann_json::nlohmann_json ${MOUNTSCREEN_CODECS} Threads::Threads mountscreen_options)
 target_compile_definitions(mountscreen_io PRIVATE MOUNTSCREEN_IO_VERSION="${PROJECT_VERSION}")

@@ -20,6 +20,7 @@
 
 #include "engine/diag/diagnostic.hpp"
 #include "engine/diag/suggest.hpp"
+#include "engine/io/manifest.hpp"
 #include "engine/io/parquet/codec.hpp"
 #include "engine/io/parquet/encoding.hpp"
 #include "engine/io/parquet/footer.hpp"
@@ -959,11 +960,26 @@ ParquetReader ParquetReader::open(const std::string& path, ReaderOptions options
       }
     }
     std::sort(names.begin(), names.end());
+    // With a manifest, exactly the parts it lists, in its order (manifest.hpp).
+    const std::optional<Manifest> manifest = read_manifest(path);
+    if (manifest) names = check_parts(path, *manifest, names);
     if (names.empty()) {
       fail("parquet-empty-directory", path, std::nullopt,
            "the directory holds no '*.parquet' part files");
     }
-    for (const std::string& n : names) impl->add_part(std::make_shared<FileSource>(n));
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      const std::int64_t before = impl->num_rows;
+      impl->add_part(std::make_shared<FileSource>(names[k]));
+      if (manifest) {
+        const ManifestPart& part = manifest->parts[k];
+        if (static_cast<std::uint64_t>(impl->num_rows - before) != part.end - part.begin) {
+          fail("dataset-part-changed", names[k], std::nullopt,
+               fmt::format("part '{}' holds {} rows, not the {} that the manifest lists", part.file,
+                           impl->num_rows - before, part.end - part.begin),
+               "the part was replaced after the manifest was written: generate the dataset again");
+        }
+      }
+    }
   } else {
     impl->add_part(std::make_shared<FileSource>(path));
   }

@@ -11,7 +11,9 @@
 //
 // A dataset is either one file or a directory of part files ("*.parquet", read in
 // byte-wise name order) with one schema; their row groups are numbered in order, as
-// one table.
+// one table. A directory with a manifest (engine/io/manifest.hpp) is read in the
+// manifest's order, and must hold exactly the parts it lists, each of the listed size
+// and rows (InputError dataset-part-missing, -truncated, -changed, -unlisted).
 //
 // Errors in the input are InputError with a `parquet-…` code, the file name and the
 // byte offset of the offending structure. The footer's column chunk entries are parsed
