@@ -1,8 +1,8 @@
 // `screen generate SETUP.toml [-n N] [--seed S] [--method M] [-o OUT.parquet|OUT.csv|OUT/]
 //                  [--parts K] [--threads T] [--rows B:E] [--compression C]
 //                  [--row-group-size R] [--quiet]`
-// With --parts, or as one rank of several under mpirun, OUT is the directory of a
-// partitioned dataset (engine/generate/parts.hpp).
+// With --parts, under mpirun/srun, or when OUT ends in '/' or is a directory, OUT is
+// the directory of a partitioned dataset (engine/generate/parts.hpp).
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -14,6 +14,7 @@
 
 #include "engine/cli/commands.hpp"
 #include "engine/cli/output_format.hpp"
+#include "engine/dist/launch.hpp"
 #include "engine/generate/generator.hpp"
 #include "engine/generate/parts.hpp"
 #include "engine/io/atomic_file.hpp"
@@ -158,7 +159,12 @@ int run(const GenerateCliOptions& opt, dist::Reducer& reducer) {
                "(n = {}; try {} or {})\n",
                spec.n, p >> 1, p);
   }
-  if (opt.parts > 0 || reducer.size() > 1) return run_parts(opt, setup, spec, g, out, reducer);
+  // Partitioned: asked for, run by a launcher (even one rank), or into a directory.
+  std::error_code ec;
+  if (opt.parts > 0 || reducer.size() > 1 || dist::launcher_size() || out.ends_with('/') ||
+      std::filesystem::is_directory(out, ec)) {
+    return run_parts(opt, setup, spec, g, out, reducer);
+  }
   // CSV: the Parquet dataset is generated beside the target, then copied into it.
   const bool csv = table_format(out, "-o") == TableFormat::csv;
   const std::string dataset = csv ? io::intermediate_path(out, "generated.parquet") : out;

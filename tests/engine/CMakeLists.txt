@@ -3,6 +3,8 @@ target_include_directories(mountscreen_test_support INTERFACE ${PROJECT_SOURCE_D
 
 mountscreen_add_test(executor_test SOURCES exec/executor_test.cpp LIBS mountscreen_exec)
 
+mountscreen_add_test(reducer_test SOURCES dist/reducer_test.cpp LIBS mountscreen_dist)
+
 mountscreen_add_test(diagnostic_test SOURCES diag/diagnostic_test.cpp LIBS mountscreen_diag)
 mountscreen_add_test(suggest_test SOURCES diag/suggest_test.cpp LIBS mountscreen_diag)
 
@@ -38,6 +40,8 @@ mountscreen_add_test(design_test SOURCES sampling/design_test.cpp LIBS mountscre
 
 mountscreen_add_test(generator_test SOURCES generate/generator_test.cpp
   LIBS mountscreen_generate mountscreen_test_support nlohmann_json::nlohmann_json)
+mountscreen_add_test(parts_test SOURCES generate/parts_test.cpp
+  LIBS mountscreen_generate mountscreen_test_support)
 mountscreen_add_test(generate_command_test SOURCES cli/generate_command_test.cpp
   LIBS mountscreen_test_support nlohmann_json::nlohmann_json LABELS cli RUNS_SCREEN)
 

@@ -1,0 +1,20 @@
+# MPI tests (label `mpi`): `screen` under `mpirun --oversubscribe -n 1|2|3` against the
+# same command in one process (check-mpi.mjs: DuckDB reads the parts; the JSON of
+# screen, compare and tune). Skipped, with a message, where mpirun, screen-mpi or
+# node is absent. mpirun refuses to run as root without OMPI_ALLOW_RUN_AS_ROOT and
+# OMPI_ALLOW_RUN_AS_ROOT_CONFIRM, which the script sets.
+find_program(MOUNTSCREEN_MPIRUN mpirun)
+find_program(MOUNTSCREEN_NODE node)
+if(NOT MOUNTSCREEN_MPIRUN OR NOT TARGET screen-mpi OR NOT MOUNTSCREEN_NODE)
+  add_test(NAME mpi.skipped
+    COMMAND ${CMAKE_COMMAND} -E echo "SKIP: the MPI tests need mpirun and Open MPI's headers (scripts/install-deps.sh installs openmpi-bin and libopenmpi-dev) and node")
+  set_tests_properties(mpi.skipped PROPERTIES LABELS mpi SKIP_REGULAR_EXPRESSION "SKIP:")
+  return()
+endif()
+foreach(case parts generate-1 generate-2 generate-3 screen-1 screen-2 screen-3 fail-rank fail-part)
+  add_test(NAME mpi.${case}
+    COMMAND ${MOUNTSCREEN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/check-mpi.mjs $<TARGET_FILE:screen> ${MOUNTSCREEN_MPIRUN}
+      ${CMAKE_CURRENT_BINARY_DIR}/out ${PROJECT_SOURCE_DIR} ${case})
+  # Several ranks of 2 cores each: one case at a time.
+  set_tests_properties(mpi.${case} PROPERTIES LABELS mpi TIMEOUT 300 RUN_SERIAL TRUE)
+endforeach()
