@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <set>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -48,8 +48,9 @@ std::size_t file_named(const std::string& name, const std::vector<std::string>& 
   if (hits.size() == 1) return hits.front();
   Diagnostic d;
   d.code = "bad-set";
-  d.message = hits.empty() ? fmt::format("--set '{}': '{}' is none of the rule files", set, name)
-                           : fmt::format("--set '{}': '{}' names {} rule files", set, name, hits.size());
+  d.message = hits.empty()
+                  ? fmt::format("--set '{}': '{}' is none of the rule files", set, name)
+                  : fmt::format("--set '{}': '{}' names {} rule files", set, name, hits.size());
   d.hint = fmt::format("name the file as given: {}", fmt::join(files, ", "));
   throw InputError(d);
 }
@@ -137,44 +138,77 @@ int run_one_setup(const ScreenCliOptions& opt) {
   if (!unusable.empty()) {
     Diagnostic d;
     d.code = "needs-dataset";
-    d.message = fmt::format("{} needs a dataset, and {} is one setup", fmt::join(unusable, ", "), opt.data);
+    d.message =
+        fmt::format("{} needs a dataset, and {} is one setup", fmt::join(unusable, ", "), opt.data);
     d.hint = fmt::format("generate one first: screen generate {} -o DATA.parquet{}", opt.data,
-                         opt.rule_files.size() > 1 ? "; or judge the setup by each rule file: screen RULES SETUP.toml" : "");
+                         opt.rule_files.size() > 1
+                             ? "; or judge the setup by each rule file: screen RULES SETUP.toml"
+                             : "");
     throw InputError(d);
   }
   return screen_one_setup(opt.rule_files.front(), opt.data,
                           parse_sets(opt.sets, opt.rule_files).front(), opt.format == "json");
 }
 
-int run(const ScreenCliOptions& opt, bool compare) {
-  if (is_setup_file(opt.data)) return run_one_setup(opt);
-  if (!opt.explain.empty()) table_format(opt.explain, "--explain");  // before any work
+// Under mpirun: the options that need every row in one process.
+void refuse_across_ranks(const ScreenCliOptions& opt) {
+  std::vector<std::string> unusable;
+  if (!opt.explain.empty()) unusable.emplace_back("--explain");
+  if (!opt.report.empty()) unusable.emplace_back("--report");
+  if (is_setup_file(opt.data)) unusable.emplace_back("a setup file");
+  if (unusable.empty()) return;
+  Diagnostic d;
+  d.code = "mpi-unsupported";
+  d.message = fmt::format("{} needs every row in one process, and this run has several ranks",
+                          fmt::join(unusable, ", "));
+  d.hint = "run the command without mpirun (the counts and thresholds are the same)";
+  throw InputError(d);
+}
+
+int run(const ScreenCliOptions& opt, bool compare, dist::Reducer& reducer) {
+  if (reducer.size() == 1 && is_setup_file(opt.data)) return run_one_setup(opt);
+  const bool ranks = reducer.size() > 1;
   exec::Executor executor(opt.threads);
   Diagnostics warnings;
-  const screen::Dataset data = screen::Dataset::open(opt.data, &executor, &warnings);
-  std::fputs(render_text(warnings).c_str(), stderr);
-  report::ReportOptions ro;  // --scatter is checked against the columns before any screening work
-  ro.scatter = report::resolve_scatter(opt.scatter, data);
-  ro.max_points = opt.report_max_points;
-  const auto overrides = parse_sets(opt.sets, opt.rule_files);
+  std::optional<screen::Dataset> dataset;
+  report::ReportOptions ro;
   std::vector<expr::RuleSet> sets;
-  for (std::size_t i = 0; i < opt.rule_files.size(); ++i) {
-    expr::BindOptions bo;
-    bo.overrides = overrides[i];
-    sets.push_back(screen::load_rules(opt.rule_files[i], data, bo));
-  }
   std::optional<expr::RuleSet> ref;
-  if (!opt.limit.limit_from.empty()) ref = screen::load_rules(opt.limit.limit_from, data);
-  for (const auto& s : sets) {
-    if (s.metric != sets.front().metric) {
-      Diagnostic d;
-      d.code = "metric-mismatch";
-      d.span.file = s.path;
-      d.message = fmt::format("{} uses metric {}, {} uses {}", s.path, s.metric, sets.front().path,
-                              sets.front().metric);
-      d.hint = "rule sets compared together must share one metric";
-      throw InputError(d);
+  // Bad input is bad on every rank alike: settled, so that rank 0 alone prints it.
+  reducer.settled([&] {
+    if (ranks) refuse_across_ranks(opt);
+    if (!opt.explain.empty()) table_format(opt.explain, "--explain");  // before any work
+    dataset = screen::Dataset::open(opt.data, &executor, &warnings);
+    ro.scatter =
+        report::resolve_scatter(opt.scatter, *dataset);  // checked before any screening work
+    ro.max_points = opt.report_max_points;
+    const auto overrides = parse_sets(opt.sets, opt.rule_files);
+    for (std::size_t i = 0; i < opt.rule_files.size(); ++i) {
+      expr::BindOptions bo;
+      bo.overrides = overrides[i];
+      sets.push_back(screen::load_rules(opt.rule_files[i], *dataset, bo));
     }
+    if (!opt.limit.limit_from.empty()) ref = screen::load_rules(opt.limit.limit_from, *dataset);
+    for (const auto& s : sets) {
+      if (s.metric != sets.front().metric) {
+        Diagnostic d;
+        d.code = "metric-mismatch";
+        d.span.file = s.path;
+        d.message = fmt::format("{} uses metric {}, {} uses {}", s.path, s.metric,
+                                sets.front().path, sets.front().metric);
+        d.hint = "rule sets compared together must share one metric";
+        throw InputError(d);
+      }
+    }
+  });
+  if (reducer.rank() == 0) std::fputs(render_text(warnings).c_str(), stderr);
+  screen::Dataset& data = *dataset;
+  if (ranks) {
+    // Each rank its own contiguous run of row groups.
+    const dist::Range mine =
+        dist::part_range(data.num_batches(), static_cast<std::uint64_t>(reducer.size()),
+                         static_cast<std::uint64_t>(reducer.rank()));
+    data.restrict_batches(mine.begin, mine.end - mine.begin);
   }
   screen::LimitSpec ls;
   ls.value = opt.limit.limit;
@@ -186,9 +220,10 @@ int run(const ScreenCliOptions& opt, bool compare) {
   so.per_row_detail = !opt.explain.empty();
   so.executor = &executor;
   so.keep_rows = !opt.explain.empty() || !opt.report.empty();  // both read every row
+  so.reducer = &reducer;
   const screen::ScreenRun run = screen::run_screen(ptrs, data, ls, so);
-  if (!opt.explain.empty())
-    screen::write_explain(opt.explain, ptrs, run, data);
+  if (reducer.rank() != 0) return kExitOk;
+  if (!opt.explain.empty()) screen::write_explain(opt.explain, ptrs, run, data);
   if (!opt.report.empty()) {
     ro.program_version = MOUNTSCREEN_VERSION;
     io::write_file_atomically(opt.report, report::render_html(run, ptrs, data, ro));
@@ -240,7 +275,9 @@ void add_screen_command(CLI::App& app, Dispatch& dispatch) {
                   "Dataset (Parquet file, directory of parts, or CSV), or one setup file (.toml)")
       ->required();
   add_common(sub, *opt);
-  sub->callback([opt, &dispatch] { dispatch.run = [opt] { return run(*opt, false); }; });
+  sub->callback([opt, &dispatch] {
+    dispatch.run = [opt, &dispatch] { return run(*opt, false, *dispatch.reducer); };
+  });
 }
 
 void add_compare_command(CLI::App& app, Dispatch& dispatch) {
@@ -253,10 +290,10 @@ void add_compare_command(CLI::App& app, Dispatch& dispatch) {
       ->expected(-3);
   add_common(sub, *opt);
   sub->callback([opt, files, &dispatch] {
-    dispatch.run = [opt, files] {
+    dispatch.run = [opt, files, &dispatch] {
       opt->rule_files.assign(files->begin(), files->end() - 1);
       opt->data = files->back();
-      return run(*opt, true);
+      return run(*opt, true, *dispatch.reducer);
     };
   });
 }

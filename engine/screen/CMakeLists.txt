@@ -2,5 +2,5 @@ add_library(mountscreen_screen dataset.cpp evaluation.cpp metric_bins.cpp metric
   screening.cpp tune.cpp)
 target_include_directories(mountscreen_screen PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mountscreen_screen
-  PUBLIC mountscreen_exec mountscreen_expr mountscreen_io
+  PUBLIC mountscreen_exec mountscreen_dist mountscreen_expr mountscreen_io
   PRIVATE mountscreen_grammar nlohmann_json::nlohmann_json mountscreen_fmt mountscreen_options)

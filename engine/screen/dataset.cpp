@@ -35,6 +35,9 @@ struct Dataset::Impl {
   std::optional<io::parquet::ParquetReader> parquet;
   std::optional<io::Table> csv;
   bool float_statistics_nan_free = false;
+  std::size_t first_batch = 0;             // restrict_batches
+  std::optional<std::size_t> batch_count;  // none: every batch
+  std::int64_t rows = 0;                   // in those batches
 };
 
 Dataset::Dataset(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -55,8 +58,10 @@ Dataset Dataset::open(const std::string& path, exec::Executor* executor, Diagnos
     io::parquet::ReaderOptions options;
     options.executor = executor;
     impl->parquet = io::parquet::ParquetReader::open(path, options);
+    impl->rows = impl->parquet->num_rows();
     for (const auto& e : impl->parquet->key_value_metadata()) {
-      if (e.key == io::parquet::kFloatStatisticsKey && e.value == io::parquet::kFloatStatisticsNanFree) {
+      if (e.key == io::parquet::kFloatStatisticsKey &&
+          e.value == io::parquet::kFloatStatisticsNanFree) {
         impl->float_statistics_nan_free = true;
       }
     }
@@ -71,7 +76,8 @@ std::vector<expr::ColumnInfo> Dataset::columns() const {
   if (impl_->parquet) {
     for (const auto& d : impl_->parquet->schema()) out.push_back({d.name, numeric(d.value_type)});
   } else {
-    for (const auto& c : impl_->csv->columns) out.push_back({c.descriptor.name, numeric(c.descriptor.value_type)});
+    for (const auto& c : impl_->csv->columns)
+      out.push_back({c.descriptor.name, numeric(c.descriptor.value_type)});
   }
   return out;
 }
@@ -84,23 +90,43 @@ bool Dataset::has_column(const std::string& name) const {
 }
 
 std::int64_t Dataset::num_rows() const {
-  return impl_->parquet ? impl_->parquet->num_rows() : static_cast<std::int64_t>(impl_->csv->num_rows);
+  return impl_->parquet ? impl_->rows : static_cast<std::int64_t>(impl_->csv->num_rows);
 }
 
 std::size_t Dataset::num_batches() const {
+  if (impl_->batch_count) return *impl_->batch_count;
   return impl_->parquet ? impl_->parquet->num_row_groups() : 1;
+}
+
+void Dataset::restrict_batches(std::size_t first, std::size_t count) {
+  const std::size_t all = impl_->parquet ? impl_->parquet->num_row_groups() : 1;
+  if (first > all || count > all - first)
+    throw std::out_of_range("Dataset::restrict_batches: past the file");
+  if (!impl_->parquet && (first != 0 || count != 1)) {
+    throw std::logic_error("Dataset::restrict_batches: a CSV file is one batch");
+  }
+  impl_->first_batch = first;
+  impl_->batch_count = count;
+  impl_->rows = 0;
+  if (impl_->parquet) {
+    for (std::size_t b = first; b < first + count; ++b)
+      impl_->rows += impl_->parquet->row_group_rows(b);
+  }
 }
 
 std::vector<std::pair<std::string, std::string>> Dataset::metadata() const {
   std::vector<std::pair<std::string, std::string>> out;
   if (impl_->parquet) {
-    for (const auto& e : impl_->parquet->key_value_metadata()) out.emplace_back(e.key, e.value.value_or(""));
+    for (const auto& e : impl_->parquet->key_value_metadata())
+      out.emplace_back(e.key, e.value.value_or(""));
   }
   return out;
 }
 
 std::size_t Dataset::batch_rows(std::size_t b) const {
-  return impl_->parquet ? static_cast<std::size_t>(impl_->parquet->row_group_rows(b)) : impl_->csv->num_rows;
+  return impl_->parquet
+             ? static_cast<std::size_t>(impl_->parquet->row_group_rows(impl_->first_batch + b))
+             : impl_->csv->num_rows;
 }
 
 namespace {
@@ -175,20 +201,20 @@ void Dataset::read_column(std::size_t b, std::size_t column, std::size_t k, Batc
     if (impl_->parquet->schema()[column].value_type == io::ValueType::float64) {
       // Straight into the view's buffer, NaN already in NULL rows.
       io::parquet::DoubleChunk& chunk = view.doubles[k];
-      impl_->parquet->read_double_chunk(b, column, chunk, worker);
+      impl_->parquet->read_double_chunk(impl_->first_batch + b, column, chunk, worker);
       view.values[k] = chunk.values();
       view.validity[k] = chunk.validity().empty() ? nullptr : chunk.validity().data();
       return;
     }
-    impl_->parquet->read_chunk(b, column, view.storage[k], worker);
+    impl_->parquet->read_chunk(impl_->first_batch + b, column, view.storage[k], worker);
     point_at(view, k, &view.storage[k]);
   } else {
     point_at(view, k, &impl_->csv->columns[column]);
   }
 }
 
-std::vector<std::optional<expr::ValueRange>> Dataset::column_ranges(std::size_t b,
-                                                                   const std::vector<std::string>& names) const {
+std::vector<std::optional<expr::ValueRange>> Dataset::column_ranges(
+    std::size_t b, const std::vector<std::string>& names) const {
   std::vector<std::optional<expr::ValueRange>> out(names.size());
   if (!impl_->parquet) return out;
   const io::parquet::ParquetReader& r = *impl_->parquet;
@@ -196,14 +222,16 @@ std::vector<std::optional<expr::ValueRange>> Dataset::column_ranges(std::size_t 
     const auto col = r.column_index(names[c]);
     if (!col) continue;
     const io::ColumnDescriptor& d = r.schema()[*col];
-    const io::parquet::ChunkStatistics& st = r.chunk(b, *col).statistics;
+    const io::parquet::ChunkStatistics& st = r.chunk(impl_->first_batch + b, *col).statistics;
     if (!st.null_count || *st.null_count != 0) continue;
-    const bool floating = d.value_type == io::ValueType::float64 || d.value_type == io::ValueType::float32;
+    const bool floating =
+        d.value_type == io::ValueType::float64 || d.value_type == io::ValueType::float32;
     if (floating && !impl_->float_statistics_nan_free) continue;
     // Unsigned 64-bit statistics are stored bits in unsigned order: not used.
-    const bool unsigned64 = d.physical == io::PhysicalType::int64 &&
-                            (d.converted == io::ConvertedType::uint_64 ||
-                             (d.logical.kind == io::LogicalType::Kind::integer && !d.logical.is_signed));
+    const bool unsigned64 =
+        d.physical == io::PhysicalType::int64 &&
+        (d.converted == io::ConvertedType::uint_64 ||
+         (d.logical.kind == io::LogicalType::Kind::integer && !d.logical.is_signed));
     if (unsigned64) continue;
     const auto lo = stat_as_double(st.min), hi = stat_as_double(st.max);
     if (!lo || !hi || std::isnan(*lo) || std::isnan(*hi) || *lo > *hi) continue;
@@ -237,7 +265,7 @@ DoubleBatch Dataset::read(std::size_t b, const std::vector<std::string>& names) 
   const std::vector<std::size_t> idx = resolve(names);
   if (impl_->parquet) {
     std::vector<io::Table> tables(1);
-    impl_->parquet->read_row_groups(b, 1, idx, tables);
+    impl_->parquet->read_row_groups(impl_->first_batch + b, 1, idx, tables);
     for (std::size_t k = 0; k < names.size(); ++k) {
       v.storage[k] = std::move(tables[0].columns[k]);
       point_at(v, k, &v.storage[k]);
@@ -249,8 +277,9 @@ DoubleBatch Dataset::read(std::size_t b, const std::vector<std::string>& names) 
   out.rows = v.rows;
   for (std::size_t k = 0; k < names.size(); ++k) {
     out.values.emplace_back(v.values[k], v.values[k] + v.rows);
-    out.validity.push_back(v.validity[k] != nullptr ? std::vector<std::uint8_t>(v.validity[k], v.validity[k] + v.rows)
-                                                   : std::vector<std::uint8_t>{});
+    out.validity.push_back(v.validity[k] != nullptr
+                               ? std::vector<std::uint8_t>(v.validity[k], v.validity[k] + v.rows)
+                               : std::vector<std::uint8_t>{});
   }
   return out;
 }

@@ -33,9 +33,9 @@ struct BatchView {
   std::vector<const double*> values;
   std::vector<const std::uint8_t*> validity;
 
-  std::vector<io::Column> storage;             // per requested column: its decoded chunk
+  std::vector<io::Column> storage;                // per requested column: its decoded chunk
   std::vector<io::parquet::DoubleChunk> doubles;  // per requested column: a DOUBLE one's
-  std::vector<std::vector<double>> converted;  // non-DOUBLE columns as doubles
+  std::vector<std::vector<double>> converted;     // non-DOUBLE columns as doubles
 };
 
 class Dataset {
@@ -64,8 +64,9 @@ class Dataset {
   // Batches into views one column at a time, for a scan that schedules its own threads
   // and reuses the views' storage from batch to batch: resolve the names once
   // (InputError for an unknown one), reserve_readers(n) once, then for each batch
-  // begin_view (every entry unread: null pointers) and read_column per wanted entry. read_column calls with distinct workers (< n) and distinct views may
-  // run concurrently; the pointers of entry k stay valid until it is read into again.
+  // begin_view (every entry unread: null pointers) and read_column per wanted entry. read_column
+  // calls with distinct workers (< n) and distinct views may run concurrently; the pointers of
+  // entry k stay valid until it is read into again.
   [[nodiscard]] std::vector<std::size_t> resolve(const std::vector<std::string>& names) const;
   void reserve_readers(std::size_t n) const;
   void begin_view(std::size_t b, std::size_t columns, BatchView& view) const;
@@ -80,7 +81,15 @@ class Dataset {
   // The smallest and largest value the statistics of every batch state for a numeric
   // column, whatever wrote them (NaN bounds ignored), or nothing when a batch has
   // none. A hint for sizing (the metric's bins), never for deciding anything.
-  [[nodiscard]] std::optional<std::pair<double, double>> value_bounds(const std::string& name) const;
+  [[nodiscard]] std::optional<std::pair<double, double>> value_bounds(
+      const std::string& name) const;
+
+  // From now on, the dataset is batches [first, first + count) of the file: one rank's
+  // share of a run over several (dist::Reducer). Batch b means file batch first + b,
+  // and num_rows() counts the rows of those batches; value_bounds() still covers every
+  // batch of the file, so that every rank's metric bins have one scale. Parquet only
+  // (a CSV file is one batch); std::out_of_range beyond the file's batches.
+  void restrict_batches(std::size_t first, std::size_t count);
 
  private:
   struct Impl;

@@ -96,6 +96,11 @@ struct EvaluateOptions {
   // needs metric_bins and `gather`, and excludes per_row_detail.
   bool keep_rows = true;
   GatherChooser gather;
+  // The bins' scale from the file's statistics, else the default BinScale{}, never from
+  // the first batch: for ranks that each scan their own batches and add up their bins,
+  // which must then share one scale (any scale is exact; one from the first batch
+  // merely spreads the values better).
+  bool scale_without_data = false;
 };
 
 std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_sets,

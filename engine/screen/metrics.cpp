@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <stdexcept>
 
 #include <fmt/format.h>
-
 
 namespace mountscreen::screen {
 
@@ -271,11 +271,13 @@ KeyRange estimate_rank_keys(const MetricBins& bins, std::uint8_t need, double sh
   return r;
 }
 
-BinnedMetric::BinnedMetric(const RuleSetRows& rows, exec::Executor* executor, Regather regather)
+BinnedMetric::BinnedMetric(const RuleSetRows& rows, exec::Executor* executor, Regather regather,
+                           dist::Reducer* reducer)
     : rows_(rows),
       bins_(rows.bins),
       executor_(executor),
       regather_(std::move(regather)),
+      reducer_(reducer),
       open_index_(kMetricBins, -1) {
   if (!bins_.built())
     throw std::logic_error("BinnedMetric: the rows were evaluated without metric bins");
@@ -329,7 +331,8 @@ void BinnedMetric::open(std::size_t bin) {
   wanted_.push_back(bin);
   std::vector<std::size_t> todo;
   for (const std::size_t b : wanted_) {
-    if (open_index_[b] < 0 && std::find(todo.begin(), todo.end(), b) == todo.end()) todo.push_back(b);
+    if (open_index_[b] < 0 && std::find(todo.begin(), todo.end(), b) == todo.end())
+      todo.push_back(b);
   }
   wanted_.clear();
   // An empty bin opens without a pass.
@@ -350,6 +353,48 @@ void BinnedMetric::open(std::size_t bin) {
     open_index_[todo[i]] = static_cast<std::int32_t>(open_bins_.size() + i);
   }
   open_bins_.resize(open_bins_.size() + todo.size());
+  if (reducer_ == nullptr) {
+    collect(todo, opening);
+    return;
+  }
+  // Every rank collects its rows of the bins (a rank's regather may fail: settled),
+  // then every rank gets every rank's.
+  reducer_->settled([&] { collect(todo, opening); });
+  share(open_bins_.size() - todo.size(), todo.size());
+}
+
+void BinnedMetric::share(std::size_t first, std::size_t count) {
+  if (reducer_->size() == 1) return;
+  std::string mine;
+  for (std::size_t i = first; i < first + count; ++i) {
+    const BinRows& o = open_bins_[i];
+    const std::uint64_t n = o.values.size();
+    mine.append(reinterpret_cast<const char*>(&n), sizeof n);
+    mine.append(reinterpret_cast<const char*>(o.values.data()), n * sizeof(double));
+    mine.append(reinterpret_cast<const char*>(o.included.data()), n);
+  }
+  const std::vector<std::string> all = reducer_->all_gather(mine);
+  for (std::size_t i = first; i < first + count; ++i) open_bins_[i] = {};
+  for (const std::string& bytes : all) {
+    std::size_t at = 0;
+    for (std::size_t i = first; i < first + count; ++i) {
+      BinRows& o = open_bins_[i];
+      std::uint64_t n = 0;
+      std::memcpy(&n, bytes.data() + at, sizeof n);
+      at += sizeof n;
+      const std::size_t old = o.values.size();
+      o.values.resize(old + n);
+      o.included.resize(old + n);
+      std::memcpy(o.values.data() + old, bytes.data() + at, n * sizeof(double));
+      at += n * sizeof(double);
+      std::memcpy(o.included.data() + old, bytes.data() + at, n);
+      at += n;
+    }
+  }
+}
+
+void BinnedMetric::collect(const std::vector<std::size_t>& todo,
+                           const std::vector<std::uint8_t>& opening) {
   if (!rows_.gathered.complete.empty()) {
     // Rows not kept: the bins come from the rows the scan gathered; those it did not
     // gather are read again, all in one more pass.
@@ -388,9 +433,9 @@ void BinnedMetric::open(std::size_t bin) {
   // One pass over the rows, cut into a part per core; the parts' values are appended
   // in part order (the order inside a bin does not change any result anyway).
   const std::size_t n = rows_.flags.size();
-  const std::size_t parts =
-      std::clamp<std::size_t>(executor_ != nullptr ? static_cast<std::size_t>(executor_->threads()) : 1, 1,
-                              std::max<std::size_t>(1, n / (std::size_t{1} << 16)));
+  const std::size_t parts = std::clamp<std::size_t>(
+      executor_ != nullptr ? static_cast<std::size_t>(executor_->threads()) : 1, 1,
+      std::max<std::size_t>(1, n / (std::size_t{1} << 16)));
   std::vector<std::vector<BinRows>> found(parts, std::vector<BinRows>(todo.size()));
   const std::size_t first_new = open_bins_.size() - todo.size();
   const auto gather = [&, scale = bins_.scale](std::size_t part) {

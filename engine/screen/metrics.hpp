@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/dist/reducer.hpp"
 #include "engine/exec/executor.hpp"
 #include "engine/screen/evaluation.hpp"
 
@@ -45,7 +46,8 @@ Counts count(const RuleSetRows& rows);
 // The figures at threshold t from its counts: bt acceptable rows (valid, metric <= t),
 // `included` rows included, `included_ok` of them acceptable (for callers that count
 // the rows themselves, e.g. discovery's fused passes over many candidates).
-AtThreshold at_from_counts(double t, std::int64_t bt, std::int64_t included, std::int64_t included_ok);
+AtThreshold at_from_counts(double t, std::int64_t bt, std::int64_t included,
+                           std::int64_t included_ok);
 AtThreshold at_threshold(const RuleSetRows& rows, double threshold);
 Switchover switchover(const RuleSetRows& rows);
 
@@ -95,8 +97,14 @@ class BinnedMetric {
   // without one); regathers() counts those extra reads.
   // Memory: the opened bins' values, a few hundred to a few thousand per bin for a
   // scale that spans the data; all of them in the worst case (every row in one bin).
+  //
+  // With a `reducer` (not owned), `rows` is this rank's share of the rows with the
+  // bins of all ranks (every rank calls the same members in the same order: each
+  // opening of bins is collective): the rows of every opened bin come from every
+  // rank (dist::Reducer::all_gather), so the results are those of all the ranks' rows
+  // in one process, while the metric column itself never leaves its rank.
   explicit BinnedMetric(const RuleSetRows& rows, exec::Executor* executor = nullptr,
-                        Regather regather = {});
+                        Regather regather = {}, dist::Reducer* reducer = nullptr);
 
   [[nodiscard]] Counts counts() const { return counts_; }
   [[nodiscard]] int regathers() const { return regathers_; }
@@ -129,6 +137,10 @@ class BinnedMetric {
   [[nodiscard]] Rank locate(std::uint8_t need, std::size_t k) const;
   void want_rank(const Rank& r, std::uint8_t need);
   void open(std::size_t bin);  // opens `bin` and every wanted bin in one pass
+  // This rank's rows of the bins `todo` (flagged in `opening`) into their open_bins_.
+  void collect(const std::vector<std::size_t>& todo, const std::vector<std::uint8_t>& opening);
+  // Replaces open_bins_[first, first + count) by the union of every rank's.
+  void share(std::size_t first, std::size_t count);
   const BinRows& rows_of(std::size_t bin) const {
     return open_bins_[static_cast<std::size_t>(open_index_[bin])];
   }
@@ -137,6 +149,7 @@ class BinnedMetric {
   const MetricBins& bins_;
   exec::Executor* executor_;
   Regather regather_;
+  dist::Reducer* reducer_;
   int regathers_ = 0;
   Counts counts_;
   std::vector<std::size_t> wanted_;

@@ -100,8 +100,8 @@ ScanPipeline::ScanPipeline(const std::vector<const expr::RuleSet*>& rule_sets, c
         "evaluate: without kept rows, metric bins and a gather chooser are needed, and no "
         "per-row detail");
   }
-  threads_ = static_cast<std::size_t>(options_.executor != nullptr ? options_.executor->threads()
-                                                                   : 1);
+  threads_ =
+      static_cast<std::size_t>(options_.executor != nullptr ? options_.executor->threads() : 1);
 }
 
 ScanPipeline::~ScanPipeline() = default;
@@ -274,8 +274,8 @@ void ScanPipeline::set_scale_from_file() {
   std::vector<BinScale> scales;
   for (const std::size_t c : plan_.metric_column) {
     const auto b = data_.value_bounds(plan_.names[c]);
-    if (!b) return;
-    scales.push_back(BinScale::covering(b->first, b->second));
+    if (!b && !options_.scale_without_data) return;
+    scales.push_back(b ? BinScale::covering(b->first, b->second) : BinScale{});
   }
   for (Worker& w : workers_) {
     for (const BinScale& sc : scales) w.bins.emplace_back(sc);
@@ -542,10 +542,9 @@ void ScanPipeline::choose_gather(Worker& w) {
     // scan will gather (a quarter more): their vectors then grow rarely, if ever, and
     // growing copies into fresh memory.
     if (first_rows == 0) continue;
-    const double share = static_cast<double>(w.gathered[r].values.size()) /
-                         static_cast<double>(first_rows) *
-                         static_cast<double>(n_rows_ - first_rows) /
-                         static_cast<double>(workers_.size());
+    const double share =
+        static_cast<double>(w.gathered[r].values.size()) / static_cast<double>(first_rows) *
+        static_cast<double>(n_rows_ - first_rows) / static_cast<double>(workers_.size());
     const auto room = static_cast<std::size_t>(1.25 * share);
     for (Worker& other : workers_) {
       GatheredRows& g = other.gathered[r];

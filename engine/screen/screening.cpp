@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -82,7 +83,8 @@ std::vector<std::vector<KeyRange>> threshold_ranges(const std::vector<MetricBins
 
 // Reads the valid rows of `bins` of one rule set's metric again (a scan keeping only
 // those), for the bins the first scan did not gather.
-Regather regather_bins(const expr::RuleSet& set, const Dataset& data, const ScreenOptions& options) {
+Regather regather_bins(const expr::RuleSet& set, const Dataset& data,
+                       const ScreenOptions& options) {
   if (options.keep_rows || options.per_row_detail) return {};
   return [&set, &data, executor = options.executor](const std::vector<std::size_t>& bins) {
     EvaluateOptions eo;
@@ -97,6 +99,38 @@ Regather regather_bins(const expr::RuleSet& set, const Dataset& data, const Scre
     std::vector<RuleSetRows> again = evaluate({&set}, data, eo);
     return std::move(again.front().gathered);
   };
+}
+
+// Sums every rank's counts into `rows` and `scan`: rows, requirement counts, metric
+// bins (integers: the same sums in any order).
+void add_up_ranks(std::vector<RuleSetRows>& rows, ScanStats& scan, dist::Reducer& reducer) {
+  std::vector<std::uint64_t> v;
+  const auto put = [&](const auto& xs) {
+    for (const auto x : xs) v.push_back(static_cast<std::uint64_t>(x));
+  };
+  const auto take = [&](std::size_t& at, auto& xs) {
+    for (auto& x : xs) x = static_cast<std::remove_reference_t<decltype(x)>>(v[at++]);
+  };
+  for (const RuleSetRows& r : rows) {
+    v.push_back(r.n_rows);
+    put(r.fails);
+    put(r.alone);
+    put(r.bins.included);
+    put(r.bins.excluded);
+  }
+  put(std::array{scan.batches, scan.chunks_read, scan.chunks_skipped, scan.decided});
+  reducer.sum(v);
+  std::size_t at = 0;
+  for (RuleSetRows& r : rows) {
+    r.n_rows = static_cast<std::size_t>(v[at++]);
+    take(at, r.fails);
+    take(at, r.alone);
+    take(at, r.bins.included);
+    take(at, r.bins.excluded);
+  }
+  std::array<std::int64_t, 4> s{};
+  take(at, s);
+  scan = {s[0], s[1], s[2], s[3]};
 }
 
 // One evaluation of the rule sets and the report from it.
@@ -116,13 +150,23 @@ ScreenRun screen_pass(const std::vector<const expr::RuleSet*>& sets, const Datas
       return threshold_ranges(first, sets.size(), limit);
     };
   }
-  std::vector<RuleSetRows> rows = evaluate(all, data, eo);
+  dist::Reducer* reducer = options.reducer;
+  const bool ranks = reducer != nullptr && reducer->size() > 1;
+  if (ranks && eo.keep_rows) throw std::logic_error("run_screen: rows are not kept across ranks");
+  eo.scale_without_data = ranks;
+  std::vector<RuleSetRows> rows;
+  if (reducer != nullptr) {
+    reducer->settled([&] { rows = evaluate(all, data, eo); });
+  } else {
+    rows = evaluate(all, data, eo);
+  }
+  if (ranks) add_up_ranks(rows, scan, *reducer);
 
   // Every threshold from the bins counted during evaluation: the ranks to select are
   // announced first, so each rule set's rows are passed over once for all of them.
   std::vector<BinnedMetric> binned;
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    binned.emplace_back(rows[i], options.executor, regather_bins(*all[i], data, options));
+    binned.emplace_back(rows[i], options.executor, regather_bins(*all[i], data, options), reducer);
   }
   BinnedMetric* limit_from = nullptr;  // whose included values the limit is a percentile of
   if (!limit.value) limit_from = limit.reference != nullptr ? &binned.back() : &binned.front();
@@ -134,7 +178,7 @@ ScreenRun screen_pass(const std::vector<const expr::RuleSet*>& sets, const Datas
 
   ScreenRun run;
   run.report.dataset = data.path();
-  run.report.rows = data.num_rows();
+  run.report.rows = static_cast<std::int64_t>(rows.front().n_rows);
   run.report.scan = scan;
   run.report.limit = limit.value ? *limit.value : limit_from->included_percentile(limit.percentile);
   run.report.limit_source = limit_source(limit, sets.size() > 1 ? sets.front() : nullptr);
@@ -153,6 +197,12 @@ ScreenRun screen_pass(const std::vector<const expr::RuleSet*>& sets, const Datas
     run.report.rule_sets.push_back(std::move(r));
   }
   for (const BinnedMetric& b : binned) run.report.passes += b.regathers();
+  if (ranks) {
+    // Each rank read again what its own first row group missed: the most passes any made.
+    std::vector<double> passes{static_cast<double>(run.report.passes)};
+    reducer->max(passes);
+    run.report.passes = static_cast<int>(passes[0]);
+  }
   if (limit.reference != nullptr) rows.pop_back();
   run.rows = std::move(rows);
   return run;
@@ -213,8 +263,7 @@ std::string scan_text(const ScanStats& s, int passes) {
   return out + fmt::format(
                    "Scan      {}; {} read, {} skipped; {} decided by row-group statistics\n",
                    count_of(s.batches, "batch", "batches"), count_of(s.chunks_read, "column chunk"),
-                   s.chunks_skipped,
-                   count_of(s.decided, "(batch, requirement) pair"));
+                   s.chunks_skipped, count_of(s.decided, "(batch, requirement) pair"));
 }
 
 nlohmann::ordered_json scan_json(const ScanStats& s, int passes) {
@@ -310,8 +359,8 @@ std::string render_json(const ScreenReport& r) {
 
 std::string render_compare_text(const ScreenReport& r) {
   std::string out;
-  out += fmt::format("Dataset {} ({}); limit threshold {} ({})\n\n", r.dataset, count_of(r.rows, "row"),
-                     num(r.limit), r.limit_source);
+  out += fmt::format("Dataset {} ({}); limit threshold {} ({})\n\n", r.dataset,
+                     count_of(r.rows, "row"), num(r.limit), r.limit_source);
   constexpr int kLabel = 28, kCol = 22;
   auto row = [&](const std::string& label, auto&& cell) {
     out += fmt::format("{:<{}}", label, kLabel);
@@ -378,7 +427,8 @@ void write_explain(const std::string& path, const std::vector<const expr::RuleSe
     const std::string& p = prefixes[k];
     schema.push_back(io::make_descriptor(p + "valid", io::ValueType::boolean, false));
     schema.push_back(io::make_descriptor(p + "included", io::ValueType::boolean, false));
-    schema.push_back(io::make_descriptor(p + "acceptable_at_switch_over", io::ValueType::boolean, true));
+    schema.push_back(
+        io::make_descriptor(p + "acceptable_at_switch_over", io::ValueType::boolean, true));
     schema.push_back(io::make_descriptor(p + "first_failing", io::ValueType::string, true));
     for (const auto& q : sets[k]->requirements) {
       schema.push_back(io::make_descriptor(p + "margin_" + q.label, io::ValueType::float64, true));

@@ -67,7 +67,14 @@ struct ScreenOptions {
   // Every row's metric and flags in ScreenRun::rows (for --report, --explain). Without
   // them the report is the same; the scan keeps only the rows near the thresholds.
   bool keep_rows = true;
-  exec::Executor* executor = nullptr;  // runs the scan and the thresholds (not owned; null: the caller's thread)
+  exec::Executor* executor =
+      nullptr;  // runs the scan and the thresholds (not owned; null: the caller's thread)
+  // The ranks of the run (not owned; null: one process). With several, the dataset is
+  // this rank's batches (Dataset::restrict_batches), keep_rows and per_row_detail must
+  // be off, and every rank gets the report of all the ranks' rows: counts and bins
+  // summed, the rows of the bins that thresholds open shared (BinnedMetric), errors
+  // settled (dist/reducer.hpp). Collective.
+  dist::Reducer* reducer = nullptr;
 };
 
 // Evaluates `sets` (and the limit's reference) over `data`. The default limit is the

@@ -29,7 +29,7 @@ const work = path.join(outdir, which);
 fs.rmSync(work, { recursive: true, force: true });
 fs.mkdirSync(work, { recursive: true });
 const nominal = path.join(root, 'datasets/nominal.toml');
-const genArgs = ['generate', nominal, '-n', '2400', '--seed', '5', '--row-group-size', '300', '-q'];
+const genArgs = ['generate', nominal, '-n', '2400', '--seed', '5', '--row-group-size', '400', '-q'];
 const run = (ranks, args) => {
   const cmd = ranks ? mpirun : screen;
   const all = ranks ? ['--oversubscribe', '-n', String(ranks), screen, ...args] : args;
@@ -98,10 +98,10 @@ if (which.startsWith('generate-') || which === 'parts') {
   if (g.status !== 0) problems.push(`generate: exit ${g.status}: ${g.stderr}`);
   const bench = path.join(root, 'rules/benchmark.req'), fresh = path.join(root, 'rules/new.req');
   const commands = [
-    ['screen', [bench, '@DATA', '--json']],
-    ['screen --limit', [bench, '@DATA', '--json', '--limit', '0.5']],
-    ['compare', ['compare', bench, fresh, '@DATA', '--json', '--limit-from', bench]],
-    ['tune', ['tune', fresh, '@DATA', '--json', '--param', 'q', '--match-switchover', bench]],
+    ['screen', [bench, '@DATA', '--format', 'json']],
+    ['screen --limit', [bench, '@DATA', '--format', 'json', '--limit', '0.5']],
+    ['compare', ['compare', bench, fresh, '@DATA', '--format', 'json', '--limit-from', bench]],
+    ['tune', ['tune', fresh, '@DATA', '--format', 'json', '--param', 'q', '--match-switchover', bench]],
   ];
   for (const [name, args] of commands) {
     const alone = run(0, args.map((a) => (a === '@DATA' ? one : a)));
@@ -142,13 +142,14 @@ if (which.startsWith('generate-') || which === 'parts') {
   const dir = path.join(work, 'parts');
   const g = run(2, [...genArgs, '--compression', 'none', '-o', dir]);
   if (g.status !== 0) problems.push(`generate: exit ${g.status}: ${g.stderr}`);
-  // Bytes of part 1's first data pages overwritten, same size: the manifest's sizes
-  // still match, the decoder meets the damage on rank 1 only.
+  // Every page of part 1 overwritten, its footer kept and its size the same: opening
+  // (and the manifest's check) succeeds, the decoder meets the damage on rank 1 only.
   const part = path.join(dir, 'part-00001.parquet');
   const bytes = fs.readFileSync(part);
-  bytes.fill(0xff, 8, 4000);
+  const footer = bytes.readUInt32LE(bytes.length - 8);
+  bytes.fill(0xff, 4, bytes.length - 8 - footer);
   fs.writeFileSync(part, bytes);
-  const r = run(2, [path.join(root, 'rules/benchmark.req'), dir, '--json']);
+  const r = run(2, [path.join(root, 'rules/benchmark.req'), dir, '--format', 'json']);
   const errors = (r.stderr.match(/error\[/g) ?? []).length;
   if (r.status !== 2 || errors !== 1 || !r.stderr.includes('part-00001.parquet')) {
     problems.push(`exit ${r.status}, expected 2 with one error naming part-00001.parquet:\n${r.stderr}`);
