@@ -27,7 +27,7 @@ target_link_libraries(evaluator_bench PRIVATE
 # is (static), so the two differ only in process start.
 add_executable(screen_server screen_server.cpp)
 target_link_libraries(screen_server PRIVATE
-  mountscreen_screen mountscreen_bench_common mountscreen_options)
+  mountscreen_report mountscreen_bench_common mountscreen_options)
 if(MOUNTSCREEN_STATIC_PROGRAM)
   target_link_options(screen_server PRIVATE -static)
 endif()

@@ -15,7 +15,8 @@
 int main(int argc, char** argv) {
   using namespace mountscreen;
   if (argc < 5) {
-    std::fprintf(stderr, "usage: discover_dump DATA OUT.bin METRIC COLUMN... [--holdout H] [--seed S]\n");
+    std::fprintf(stderr,
+                 "usage: discover_dump DATA OUT.bin METRIC COLUMN... [--holdout H] [--seed S]\n");
     return 2;
   }
   double holdout = 0.3;
@@ -30,19 +31,21 @@ int main(int argc, char** argv) {
       names.emplace_back(argv[i]);
     }
   }
-  const auto data = screen::Dataset::open(argv[1]);
+  const auto data = io::Dataset::open(argv[1]);
   const discover::Table t = discover::read_table(data, argv[3], names);
   std::vector<std::size_t> rows;
   for (std::size_t i = 0; i < t.ids.size(); ++i) {
     if (!(holdout > 0 && discover::in_check_part(t.ids[i], holdout, seed))) rows.push_back(i);
   }
   std::ofstream out(argv[2], std::ios::binary);
-  const std::int64_t header[2] = {static_cast<std::int64_t>(rows.size()), static_cast<std::int64_t>(names.size() + 1)};
+  const std::int64_t header[2] = {static_cast<std::int64_t>(rows.size()),
+                                  static_cast<std::int64_t>(names.size() + 1)};
   out.write(reinterpret_cast<const char*>(header), sizeof header);
   std::vector<double> col(rows.size());
   auto put = [&](const std::vector<double>& v) {
     for (std::size_t k = 0; k < rows.size(); ++k) col[k] = v[rows[k]];
-    out.write(reinterpret_cast<const char*>(col.data()), static_cast<std::streamsize>(col.size() * sizeof(double)));
+    out.write(reinterpret_cast<const char*>(col.data()),
+              static_cast<std::streamsize>(col.size() * sizeof(double)));
   };
   put(t.metric);
   for (const auto& v : t.values) put(v);

@@ -2,9 +2,9 @@
 // side of bench/screen_vs_duckdb.mjs, timed the way DuckDB's side is (DuckDB's instance
 // is created once, before timing, and each query runs in it).
 //
-// Each line on stdin runs one screen, the same steps as the CLI's plain `screen`: open
-// the dataset (the Parquet footer is read and parsed again every time), load and bind
-// the rule file, scan, derive the thresholds and render the JSON report. One line
+// Each line on stdin runs one screen through screen::run, as the CLI's plain `screen`
+// does: open the dataset (the Parquet footer is read and parsed again every time),
+// load and bind the rule file, scan, derive the thresholds and render the JSON report. One line
 // comes back per run:
 //   {"wall_ms": W, "cpu_ms": C, "report": {...the CLI's JSON report...}}
 // W is steady-clock wall time of the run, C the process's user + system CPU time over
@@ -19,7 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/screen/screening.hpp"
+#include "engine/report/screen_text.hpp"
+#include "engine/screen/request.hpp"
 
 namespace {
 
@@ -35,13 +36,11 @@ double cpu_ms() {
 std::string screen_once(const std::string& rules, const std::string& data_path,
                         mountscreen::exec::Executor& executor) {
   using namespace mountscreen;
-  const screen::Dataset data = screen::Dataset::open(data_path, &executor);
-  const expr::RuleSet set = screen::load_rules(rules, data);
-  screen::ScreenOptions options;
-  options.keep_rows = false;  // as the CLI without --report or --explain
-  options.executor = &executor;
-  const screen::ScreenRun run = screen::run_screen({&set}, data, screen::LimitSpec{}, options);
-  return screen::render_json(run.report);
+  const io::Dataset data = io::Dataset::open(data_path, &executor);
+  screen::Request request;
+  request.rules.push_back({rules, std::nullopt, {}});
+  request.executor = &executor;  // keep_rows false: as the CLI without --report or --explain
+  return report::render_json(screen::run(request, data).run.report);
 }
 
 }  // namespace

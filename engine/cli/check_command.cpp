@@ -31,9 +31,10 @@ int run(const CheckOptions& opt) {
                count_of(parsed.file.statements.size(), "statement"), count_of(req, "requirement"));
     return kExitOk;
   }
-  if (is_setup_file(opt.data)) return screen_one_setup(opt.rules, opt.data, {}, opt.format == "json");
+  if (is_setup_file(opt.data))
+    return screen_one_setup(opt.rules, opt.data, {}, opt.format == "json");
   exec::Executor executor(opt.threads);
-  const screen::Dataset data = screen::Dataset::open(opt.data, &executor);
+  const io::Dataset data = io::Dataset::open(opt.data, &executor);
   const expr::RuleSet rs = screen::load_rules(opt.rules, data);
   fmt::print("{}: ok against {}\n", opt.rules, opt.data);
   fmt::print("  metric       {}\n", rs.metric);
@@ -47,7 +48,8 @@ int run(const CheckOptions& opt) {
 
 void add_check_command(CLI::App& app, Dispatch& dispatch) {
   auto opt = std::make_shared<CheckOptions>();
-  CLI::App* sub = app.add_subcommand("check", "Parse a rule file, and bind it to a dataset's columns if one is given");
+  CLI::App* sub = app.add_subcommand(
+      "check", "Parse a rule file, and bind it to a dataset's columns if one is given");
   sub->add_option("rules", opt->rules, "Rule file (.req)")->required();
   sub->add_option("data", opt->data,
                   "Dataset whose columns the names must match, or a setup file (.toml) to judge "

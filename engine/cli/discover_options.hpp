@@ -21,7 +21,7 @@ struct DiscoverCliOptions {
 
 void add_discover_options(CLI::App* sub, DiscoverCliOptions& o);
 // The inclusion and the limit; InputError for conflicting options.
-discover::Target resolve(const screen::Dataset& data, const DiscoverCliOptions& o);
+discover::Target resolve(const io::Dataset& data, const DiscoverCliOptions& o);
 discover::Objective objective(const DiscoverCliOptions& o);
 
 }  // namespace mountscreen::cli

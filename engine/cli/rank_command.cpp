@@ -11,6 +11,7 @@
 #include "engine/cli/commands.hpp"
 #include "engine/cli/discover_options.hpp"
 #include "engine/discover/rank.hpp"
+#include "engine/report/discovery_text.hpp"
 
 namespace mountscreen::cli {
 
@@ -25,14 +26,17 @@ void add_discover_options(CLI::App* sub, DiscoverCliOptions& o) {
   sub->add_option("--percentile", o.limit.percentile, "Percentile for the limit (default 95)")
       ->check(CLI::Range(0.0, 100.0));
   sub->add_option("--metric", o.metric, "Metric column when no rule file names one (default VDV)");
-  sub->add_option("--objective", o.objective, "switch-over (default) or limit: the RPI that is minimised")
+  sub->add_option("--objective", o.objective,
+                  "switch-over (default) or limit: the RPI that is minimised")
       ->check(CLI::IsMember({"switch-over", "limit"}));
-  sub->add_flag("--params", o.params, "Also search the varied mount parameters (stiffness, damping, position)");
+  sub->add_flag("--params", o.params,
+                "Also search the varied mount parameters (stiffness, damping, position)");
   add_threads_option(sub, o.threads);
-  sub->add_option("--format", o.format, "text (default) or json")->check(CLI::IsMember({"text", "json"}));
+  sub->add_option("--format", o.format, "text (default) or json")
+      ->check(CLI::IsMember({"text", "json"}));
 }
 
-discover::Target resolve(const screen::Dataset& data, const DiscoverCliOptions& o) {
+discover::Target resolve(const io::Dataset& data, const DiscoverCliOptions& o) {
   if (o.limit.value && !o.limit.from.empty()) {
     Diagnostic d;
     d.code = "discover-bad-option";
@@ -55,7 +59,7 @@ struct RankCliOptions : DiscoverCliOptions {
 
 int run(const RankCliOptions& opt) {
   exec::Executor executor(opt.threads);
-  const screen::Dataset data = screen::Dataset::open(opt.data, &executor);
+  const io::Dataset data = io::Dataset::open(opt.data, &executor);
   discover::RankRequest req;
   req.target = resolve(data, opt);
   req.params = opt.params;
@@ -69,7 +73,8 @@ int run(const RankCliOptions& opt) {
     throw InputError(std::move(d));
   }
   const discover::RankResult r = discover::rank(data, req);
-  const std::string text = opt.format == "json" ? discover::render_json(r, opt.top) : discover::render_text(r, opt.top);
+  const std::string text =
+      opt.format == "json" ? report::render_json(r, opt.top) : report::render_text(r, opt.top);
   std::fputs(text.c_str(), stdout);
   return kExitOk;
 }
@@ -78,11 +83,14 @@ int run(const RankCliOptions& opt) {
 
 void add_rank_command(CLI::App& app, Dispatch& dispatch) {
   auto opt = std::make_shared<RankCliOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "rank", "Rank every quantity by the RPI of its best single limit at one inclusion (docs/discovery.md)");
+  CLI::App* sub = app.add_subcommand("rank",
+                                     "Rank every quantity by the RPI of its best single limit at "
+                                     "one inclusion (docs/discovery.md)");
   add_discover_options(sub, *opt);
-  sub->add_option("--fraction", opt->inclusion.fraction, "Include this fraction F of the valid setups");
-  sub->add_option("--top", opt->top, "Rows of the table (default 20; JSON: entries)")->check(CLI::PositiveNumber);
+  sub->add_option("--fraction", opt->inclusion.fraction,
+                  "Include this fraction F of the valid setups");
+  sub->add_option("--top", opt->top, "Rows of the table (default 20; JSON: entries)")
+      ->check(CLI::PositiveNumber);
   sub->callback([opt, &dispatch] { dispatch.run = [opt] { return run(*opt); }; });
 }
 

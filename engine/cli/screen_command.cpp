@@ -8,8 +8,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <set>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -18,8 +18,10 @@
 #include "engine/cli/output_format.hpp"
 #include "engine/cli/screen_options.hpp"
 #include "engine/io/atomic_file.hpp"
+#include "engine/report/explain_table.hpp"
 #include "engine/report/report.hpp"
-#include "engine/screen/screening.hpp"
+#include "engine/report/screen_text.hpp"
+#include "engine/screen/request.hpp"
 #include "grammar/parser.hpp"
 
 namespace mountscreen::cli {
@@ -48,8 +50,9 @@ std::size_t file_named(const std::string& name, const std::vector<std::string>& 
   if (hits.size() == 1) return hits.front();
   Diagnostic d;
   d.code = "bad-set";
-  d.message = hits.empty() ? fmt::format("--set '{}': '{}' is none of the rule files", set, name)
-                           : fmt::format("--set '{}': '{}' names {} rule files", set, name, hits.size());
+  d.message = hits.empty()
+                  ? fmt::format("--set '{}': '{}' is none of the rule files", set, name)
+                  : fmt::format("--set '{}': '{}' names {} rule files", set, name, hits.size());
   d.hint = fmt::format("name the file as given: {}", fmt::join(files, ", "));
   throw InputError(d);
 }
@@ -137,9 +140,12 @@ int run_one_setup(const ScreenCliOptions& opt) {
   if (!unusable.empty()) {
     Diagnostic d;
     d.code = "needs-dataset";
-    d.message = fmt::format("{} needs a dataset, and {} is one setup", fmt::join(unusable, ", "), opt.data);
+    d.message =
+        fmt::format("{} needs a dataset, and {} is one setup", fmt::join(unusable, ", "), opt.data);
     d.hint = fmt::format("generate one first: screen generate {} -o DATA.parquet{}", opt.data,
-                         opt.rule_files.size() > 1 ? "; or judge the setup by each rule file: screen RULES SETUP.toml" : "");
+                         opt.rule_files.size() > 1
+                             ? "; or judge the setup by each rule file: screen RULES SETUP.toml"
+                             : "");
     throw InputError(d);
   }
   return screen_one_setup(opt.rule_files.front(), opt.data,
@@ -151,53 +157,36 @@ int run(const ScreenCliOptions& opt, bool compare) {
   if (!opt.explain.empty()) table_format(opt.explain, "--explain");  // before any work
   exec::Executor executor(opt.threads);
   Diagnostics warnings;
-  const screen::Dataset data = screen::Dataset::open(opt.data, &executor, &warnings);
+  const io::Dataset data = io::Dataset::open(opt.data, &executor, &warnings);
   std::fputs(render_text(warnings).c_str(), stderr);
   report::ReportOptions ro;  // --scatter is checked against the columns before any screening work
   ro.scatter = report::resolve_scatter(opt.scatter, data);
   ro.max_points = opt.report_max_points;
+  screen::Request request;
   const auto overrides = parse_sets(opt.sets, opt.rule_files);
-  std::vector<expr::RuleSet> sets;
   for (std::size_t i = 0; i < opt.rule_files.size(); ++i) {
-    expr::BindOptions bo;
-    bo.overrides = overrides[i];
-    sets.push_back(screen::load_rules(opt.rule_files[i], data, bo));
+    request.rules.push_back({opt.rule_files[i], std::nullopt, overrides[i]});
   }
-  std::optional<expr::RuleSet> ref;
-  if (!opt.limit.limit_from.empty()) ref = screen::load_rules(opt.limit.limit_from, data);
-  for (const auto& s : sets) {
-    if (s.metric != sets.front().metric) {
-      Diagnostic d;
-      d.code = "metric-mismatch";
-      d.span.file = s.path;
-      d.message = fmt::format("{} uses metric {}, {} uses {}", s.path, s.metric, sets.front().path,
-                              sets.front().metric);
-      d.hint = "rule sets compared together must share one metric";
-      throw InputError(d);
-    }
-  }
-  screen::LimitSpec ls;
-  ls.value = opt.limit.limit;
-  ls.reference = ref ? &*ref : nullptr;
-  ls.percentile = opt.limit.percentile;
-  std::vector<const expr::RuleSet*> ptrs;
-  for (const auto& s : sets) ptrs.push_back(&s);
-  screen::ScreenOptions so;
-  so.per_row_detail = !opt.explain.empty();
-  so.executor = &executor;
-  so.keep_rows = !opt.explain.empty() || !opt.report.empty();  // both read every row
-  const screen::ScreenRun run = screen::run_screen(ptrs, data, ls, so);
-  if (!opt.explain.empty())
-    screen::write_explain(opt.explain, ptrs, run, data);
+  request.limit = opt.limit.limit;
+  if (!opt.limit.limit_from.empty())
+    request.limit_from = screen::RuleSource{opt.limit.limit_from, {}, {}};
+  request.percentile = opt.limit.percentile;
+  request.per_row_detail = !opt.explain.empty();
+  request.keep_rows = !opt.explain.empty() || !opt.report.empty();  // both read every row
+  request.executor = &executor;
+  const screen::Result result = screen::run(request, data);
+  const screen::ScreenRun& run = result.run;
+  const std::vector<const expr::RuleSet*> ptrs = result.set_pointers();
+  if (!opt.explain.empty()) report::write_explain(opt.explain, ptrs, run, data);
   if (!opt.report.empty()) {
     ro.program_version = MOUNTSCREEN_VERSION;
     io::write_file_atomically(opt.report, report::render_html(run, ptrs, data, ro));
   }
   std::string text;
   if (opt.format == "json")
-    text = screen::render_json(run.report);
+    text = report::render_json(run.report);
   else
-    text = compare ? screen::render_compare_text(run.report) : screen::render_text(run.report);
+    text = compare ? report::render_compare_text(run.report) : report::render_text(run.report);
   std::fputs(text.c_str(), stdout);
   return kExitOk;
 }

@@ -4,16 +4,17 @@
 //        [--format text|json]`
 #include <fmt/format.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <unistd.h>
 
 #include "engine/cli/commands.hpp"
 #include "engine/cli/discover_options.hpp"
 #include "engine/discover/suggest.hpp"
 #include "engine/io/atomic_file.hpp"
+#include "engine/report/discovery_text.hpp"
 #include "engine/report/report.hpp"
 
 namespace mountscreen::cli {
@@ -58,16 +59,19 @@ std::string command_line(const SuggestCliOptions& o) {
 }
 
 int run(const SuggestCliOptions& opt) {
-  if (!(opt.holdout >= 0.0 && opt.holdout < 1.0)) bad(fmt::format("--holdout {} is outside [0, 1)", opt.holdout), "e.g. --holdout 0.3");
-  if (opt.inclusion.fraction) bad("suggest takes no --fraction", "give --match-included REF.req or --included N");
+  if (!(opt.holdout >= 0.0 && opt.holdout < 1.0))
+    bad(fmt::format("--holdout {} is outside [0, 1)", opt.holdout), "e.g. --holdout 0.3");
+  if (opt.inclusion.fraction)
+    bad("suggest takes no --fraction", "give --match-included REF.req or --included N");
   exec::Executor executor(opt.threads);
-  const screen::Dataset data = screen::Dataset::open(opt.data, &executor);
+  const io::Dataset data = io::Dataset::open(opt.data, &executor);
   discover::SuggestRequest req;
   req.target = resolve(data, opt);
   req.params = opt.params;
   req.objective = objective(opt);
   if (req.objective == discover::Objective::limit && std::isnan(req.target.limit))
-    bad("--objective limit needs a limit threshold", "give --limit V or --limit-from REF.req (or --match-included REF.req)");
+    bad("--objective limit needs a limit threshold",
+        "give --limit V or --limit-from REF.req (or --match-included REF.req)");
   req.top_k = opt.top;
   req.terms = opt.terms;
   req.holdout = opt.holdout;
@@ -78,7 +82,9 @@ int run(const SuggestCliOptions& opt) {
   req.command = command_line(opt);
   std::string tmp_dir;
   if (opt.out.empty()) {
-    tmp_dir = (std::filesystem::temp_directory_path() / fmt::format("screen-suggest-{}", ::getpid())).string();
+    tmp_dir =
+        (std::filesystem::temp_directory_path() / fmt::format("screen-suggest-{}", ::getpid()))
+            .string();
     std::filesystem::create_directories(tmp_dir);
     req.rule_path = tmp_dir + "/suggested.req";
   } else {
@@ -96,7 +102,7 @@ int run(const SuggestCliOptions& opt) {
     ro.program_version = MOUNTSCREEN_VERSION;
     io::write_file_atomically(opt.report, report::render_discovery_html(r, data, ro));
   }
-  const std::string text = opt.format == "json" ? discover::render_json(r) : discover::render_text(r);
+  const std::string text = opt.format == "json" ? report::render_json(r) : report::render_text(r);
   std::fputs(text.c_str(), stdout);
   return kExitOk;
 }
@@ -105,18 +111,25 @@ int run(const SuggestCliOptions& opt) {
 
 void add_suggest_command(CLI::App& app, Dispatch& dispatch) {
   auto opt = std::make_shared<SuggestCliOptions>();
-  CLI::App* sub = app.add_subcommand(
-      "suggest", "Find the line requirement over a pair of quantities with the lowest RPI (docs/discovery.md)");
+  CLI::App* sub = app.add_subcommand("suggest",
+                                     "Find the line requirement over a pair of quantities with the "
+                                     "lowest RPI (docs/discovery.md)");
   add_discover_options(sub, *opt);
   sub->add_option("-o,--output", opt->out, "Write the winner as a rule file (e.g. suggested.req)");
-  sub->add_option("--top", opt->top, "Pair the top K ranked columns (default 40)")->check(CLI::Range(2, 1000));
-  sub->add_option("--terms", opt->terms, "1: a line (default); 2: a line and one single limit")->check(CLI::Range(1, 2));
-  sub->add_option("--holdout", opt->holdout, "Share of the rows (by id) kept for the check part (default 0.3)");
+  sub->add_option("--top", opt->top, "Pair the top K ranked columns (default 40)")
+      ->check(CLI::Range(2, 1000));
+  sub->add_option("--terms", opt->terms, "1: a line (default); 2: a line and one single limit")
+      ->check(CLI::Range(1, 2));
+  sub->add_option("--holdout", opt->holdout,
+                  "Share of the rows (by id) kept for the check part (default 0.3)");
   sub->add_option("--seed", opt->seed, "Seed of the split and the bootstrap (default 1)");
-  sub->add_option("--bootstrap", opt->bootstrap, "Bootstrap resamples for the intervals (default 200; 0: none)")
+  sub->add_option("--bootstrap", opt->bootstrap,
+                  "Bootstrap resamples for the intervals (default 200; 0: none)")
       ->check(CLI::Range(0, 100000));
-  sub->add_option("--candidates", opt->candidates, "Candidates listed (default 10)")->check(CLI::Range(1, 100));
-  sub->add_option("--report", opt->report, "Also write an HTML report (ranking, scatterplot, histograms)");
+  sub->add_option("--candidates", opt->candidates, "Candidates listed (default 10)")
+      ->check(CLI::Range(1, 100));
+  sub->add_option("--report", opt->report,
+                  "Also write an HTML report (ranking, scatterplot, histograms)");
   // Not an option a user gives: its --fraction is refused with a message.
   sub->add_option("--fraction", opt->inclusion.fraction)->group("");
   sub->callback([opt, &dispatch] { dispatch.run = [opt] { return run(*opt); }; });

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nlohmann/json.hpp>
 
 namespace mountscreen::discover {
 
@@ -16,14 +15,15 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t kGroup = 16;  // columns read per pass over the dataset
 constexpr std::size_t kAhead = 64;  // rows of prefetch ahead of a random read
 
-
 // Average ranks (1-based; ties share the mean of their ranks) per row, from the order.
 // Floats hold them exactly (k or k + 1/2 for k < 2^23).
-void average_ranks(const std::vector<double>& v, const std::vector<std::uint32_t>& order, std::vector<float>& r) {
+void average_ranks(const std::vector<double>& v, const std::vector<std::uint32_t>& order,
+                   std::vector<float>& r) {
   for (std::size_t i = 0; i < order.size();) {
     std::size_t j = i + 1;
     while (j < order.size() && v[order[j]] == v[order[i]]) ++j;
-    const auto mean = static_cast<float>((static_cast<double>(i + 1) + static_cast<double>(j)) / 2.0);
+    const auto mean =
+        static_cast<float>((static_cast<double>(i + 1) + static_cast<double>(j)) / 2.0);
     for (std::size_t k = i; k < j; ++k) r[order[k]] = mean;
     i = j;
   }
@@ -34,12 +34,14 @@ void average_ranks(const std::vector<double>& v, const std::vector<std::uint32_t
 // v but where two keys tie) and the other variable's average ranks per row. Both rank
 // sets have the mean (rows + 1) / 2, so one pass gives the covariance.
 double rank_correlation(const std::vector<double>& v, const std::vector<std::uint32_t>& order,
-                        const std::vector<std::uint64_t>& keys, const std::vector<float>& other_ranks) {
+                        const std::vector<std::uint64_t>& keys,
+                        const std::vector<float>& other_ranks) {
   const double mean = (static_cast<double>(order.size()) + 1.0) / 2.0;
   double sab = 0, saa = 0, sbb = 0;
   for (std::size_t i = 0; i < order.size();) {
     std::size_t j = i + 1;
-    while (j < order.size() && (keys[j] >> 32) == (keys[i] >> 32) && v[order[j]] == v[order[i]]) ++j;
+    while (j < order.size() && (keys[j] >> 32) == (keys[i] >> 32) && v[order[j]] == v[order[i]])
+      ++j;
     const double ra = (static_cast<double>(i + 1) + static_cast<double>(j)) / 2.0 - mean;
     double rb_sum = 0, rb2 = 0;
     for (std::size_t k = i; k < j; ++k) {
@@ -112,8 +114,8 @@ double spearman(const std::vector<double>& a, const std::vector<double>& b, cons
   return rank_correlation(a, w.order, w.a, w.metric_ranks);
 }
 
-RankContext::RankContext(const std::vector<double>& metric_values, RowMask rows, std::int64_t n_included,
-                         double limit_threshold)
+RankContext::RankContext(const std::vector<double>& metric_values, RowMask rows,
+                         std::int64_t n_included, double limit_threshold)
     : metric(metric_values), mask(std::move(rows)), n(n_included), limit(limit_threshold) {
   Scratch w;
   sort_rows(metric, metric, mask, w.a, w.b, w.order);
@@ -123,8 +125,8 @@ RankContext::RankContext(const std::vector<double>& metric_values, RowMask rows,
   if (n >= 1 && n <= valid) switch_over = metric[w.order[static_cast<std::size_t>(n - 1)]];
 }
 
-RankEntry rank_column(const std::string& name, const std::vector<double>& values, const RankContext& ctx,
-                      Objective objective, std::string* skipped) {
+RankEntry rank_column(const std::string& name, const std::vector<double>& values,
+                      const RankContext& ctx, Objective objective, std::string* skipped) {
   thread_local Scratch w;
   RankEntry e;
   e.column = name;
@@ -178,7 +180,8 @@ RankEntry rank_column(const std::string& name, const std::vector<double>& values
     okl_le += le & good_l;
     okl_ge += ge & good_l;
   }
-  auto figures = [&](bool is_le, std::int64_t included, std::int64_t ok, std::int64_t ok_l, double t) {
+  auto figures = [&](bool is_le, std::int64_t included, std::int64_t ok, std::int64_t ok_l,
+                     double t) {
     Figures f;
     f.counts.total = static_cast<std::int64_t>(values.size());
     f.counts.valid = valid;
@@ -226,12 +229,13 @@ RankEntry rank_column(const std::string& name, const std::vector<double>& values
   ge.threshold = t_ge;
   ge.figures = figures(false, in_ge, ok_ge, okl_ge, t_ge);
   RankEntry best = better(ge.objective(objective), le.objective(objective)) ? ge : le;
-  if (!shared) sort_rows(values, ctx.metric, ctx.mask, w.a, w.b, w.order);  // w.a: values' keys again
+  if (!shared)
+    sort_rows(values, ctx.metric, ctx.mask, w.a, w.b, w.order);  // w.a: values' keys again
   best.spearman = rank_correlation(values, w.order, w.a, *mranks);
   return best;
 }
 
-RankResult rank(const screen::Dataset& data, const RankRequest& request) {
+RankResult rank(const io::Dataset& data, const RankRequest& request) {
   RankResult r;
   r.dataset = data.path();
   r.n_rows = data.num_rows();
@@ -239,7 +243,8 @@ RankResult rank(const screen::Dataset& data, const RankRequest& request) {
   r.target.reference_flags.clear();  // not needed by the renderers
   r.objective = request.objective;
   const std::vector<std::string> names =
-      request.columns.empty() ? candidate_columns(data, request.target.metric, request.params) : request.columns;
+      request.columns.empty() ? candidate_columns(data, request.target.metric, request.params)
+                              : request.columns;
   std::vector<std::vector<double>> metric;
   read_columns(data, {request.target.metric}, metric);
   const RankContext ctx(metric[0], request.rows, request.target.n, request.target.limit);
@@ -250,8 +255,9 @@ RankResult rank(const screen::Dataset& data, const RankRequest& request) {
   };
   std::vector<Slot> slots(names.size());
   for (std::size_t g0 = 0; g0 < names.size(); g0 += kGroup) {
-    const std::vector<std::string> group(names.begin() + static_cast<std::ptrdiff_t>(g0),
-                                         names.begin() + static_cast<std::ptrdiff_t>(std::min(names.size(), g0 + kGroup)));
+    const std::vector<std::string> group(
+        names.begin() + static_cast<std::ptrdiff_t>(g0),
+        names.begin() + static_cast<std::ptrdiff_t>(std::min(names.size(), g0 + kGroup)));
     std::vector<std::vector<double>> cols;
     read_columns(data, group, cols);
     parallel_for(group.size(), request.executor, [&](std::size_t k) {
@@ -286,81 +292,6 @@ RankResult rank(const screen::Dataset& data, const RankRequest& request) {
     return better(a.objective(r.objective), b.objective(r.objective));
   });
   return r;
-}
-
-namespace {
-
-nlohmann::ordered_json number(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
-}
-
-nlohmann::ordered_json at_json(const std::optional<screen::AtThreshold>& a) {
-  if (!a) return {{"value", nullptr}, {"RPI", nullptr}};
-  return {{"value", number(a->threshold)}, {"RPI", number(a->rpi)}};
-}
-
-std::string fixed(double v, int digits) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : "-"; }
-
-}  // namespace
-
-std::string render_json(const RankResult& r, std::size_t top) {
-  nlohmann::ordered_json j;
-  j["dataset"] = r.dataset;
-  j["metric"] = r.target.metric;
-  j["n_rows"] = r.n_rows;
-  j["n_included"] = r.target.n;
-  j["inclusion"] = r.target.n_source;
-  j["limit"] = {{"value", number(r.target.limit)}, {"source", r.target.limit_source}};
-  j["objective"] = objective_name(r.objective);
-  auto& cols = j["columns"] = nlohmann::ordered_json::array();
-  for (std::size_t i = 0; i < r.columns.size() && i < top; ++i) {
-    const RankEntry& e = r.columns[i];
-    const auto& f = e.figures;
-    std::optional<screen::AtThreshold> so;
-    if (f.switch_over.defined) so = f.switch_over.at;
-    cols.push_back({{"column", e.column},
-                    {"twins", e.twins},
-                    {"direction", e.direction},
-                    {"threshold", number(e.threshold)},
-                    {"n_included", f.counts.included},
-                    {"switch_over", at_json(so)},
-                    {"limit", at_json(f.limit)},
-                    {"spearman", number(e.spearman)}});
-  }
-  auto& sk = j["skipped"] = nlohmann::ordered_json::array();
-  for (const auto& s : r.skipped) sk.push_back({{"column", s.column}, {"reason", s.reason}});
-  return j.dump(2) + "\n";
-}
-
-std::string render_text(const RankResult& r, std::size_t top) {
-  std::string out = fmt::format("rank: {} columns of {} by the {} RPI of the best single limit, at {} included ({})\n",
-                                r.columns.size(), r.dataset, objective_name(r.objective), r.target.n, r.target.n_source);
-  if (!std::isnan(r.target.limit))
-    out += fmt::format("limit threshold {:.6g} ({})\n", r.target.limit, r.target.limit_source);
-  out += fmt::format("\n{:>4}  {:<42} {:>9} {:>10} {:>8} {:>10} {:>8} {:>9}\n", "rank", "requirement", "included",
-                     "switch-over", "RPI", "limit", "RPI", "spearman");
-  for (std::size_t i = 0; i < r.columns.size() && i < top; ++i) {
-    const RankEntry& e = r.columns[i];
-    const auto& f = e.figures;
-    const std::string req = fmt::format("{} {} {:.6g}", e.column, e.direction, e.threshold);
-    out += fmt::format("{:>4}  {:<42} {:>9} {:>10} {:>8} {:>10} {:>8} {:>9}\n", i + 1, req, f.counts.included,
-                       f.switch_over.defined ? fmt::format("{:.6g}", f.switch_over.at.threshold) : "-",
-                       f.switch_over.defined ? fixed(f.switch_over.at.rpi, 4) : "-",
-                       f.limit ? fmt::format("{:.6g}", f.limit->threshold) : "-",
-                       f.limit ? fixed(f.limit->rpi, 4) : "-", fixed(e.spearman, 3));
-    if (!e.twins.empty()) {
-      std::string t;
-      for (const auto& n : e.twins) t += (t.empty() ? "" : ", ") + n;
-      out += fmt::format("      (equal row for row: {})\n", t);
-    }
-  }
-  if (r.columns.size() > top) out += fmt::format("  ... {} more (--top K)\n", r.columns.size() - top);
-  if (!r.skipped.empty()) {
-    std::size_t constant = 0;
-    for (const auto& s : r.skipped) constant += s.reason == "constant" ? 1 : 0;
-    out += fmt::format("skipped: {} constant column(s), {} other(s)\n", constant, r.skipped.size() - constant);
-  }
-  return out;
 }
 
 }  // namespace mountscreen::discover

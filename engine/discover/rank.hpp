@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/exec/executor.hpp"
 #include "engine/discover/table.hpp"
+#include "engine/exec/executor.hpp"
 
 namespace mountscreen::discover {
 
@@ -29,8 +29,8 @@ struct RankEntry {
   std::vector<std::string> twins;  // columns equal to this one row for row
   std::string direction;           // "<=" or ">="
   double threshold = 0.0;
-  Figures figures;                 // of `column direction threshold`
-  double spearman = 0.0;           // NaN when undefined
+  Figures figures;        // of `column direction threshold`
+  double spearman = 0.0;  // NaN when undefined
   [[nodiscard]] double objective(Objective o) const;
 };
 
@@ -43,7 +43,7 @@ struct RankRequest {
   bool params = false;  // also the varied mount parameters
   Objective objective = Objective::switch_over;
   exec::Executor* executor = nullptr;  // the search's threads (not owned; null: the caller's)
-  RowMask rows;  // the rows to count (empty: all); n applies to them
+  RowMask rows;                        // the rows to count (empty: all); n applies to them
   // Restrict to these columns (empty: every candidate column).
   std::vector<std::string> columns;
 };
@@ -58,7 +58,7 @@ struct RankResult {
 };
 
 // Reads the columns in groups (memory: the metric, the ids and 16 columns at a time).
-RankResult rank(const screen::Dataset& data, const RankRequest& request);
+RankResult rank(const io::Dataset& data, const RankRequest& request);
 
 // What every column of one ranking shares: the metric per row, the rows counted, the
 // inclusion n and the limit; the metric's average ranks and its switch-over threshold
@@ -69,25 +69,22 @@ struct RankContext {
   RowMask mask;
   std::int64_t n = 0;
   double limit = 0.0;
-  std::int64_t valid = 0;             // rows with a metric (in the mask)
-  double switch_over = 0.0;           // the metric's n-th smallest over them
-  std::vector<float> metric_ranks;    // per row (NaN where invalid); exact up to 2^23 rows
+  std::int64_t valid = 0;           // rows with a metric (in the mask)
+  double switch_over = 0.0;         // the metric's n-th smallest over them
+  std::vector<float> metric_ranks;  // per row (NaN where invalid); exact up to 2^23 rows
 };
 
 // One column's entry, from its values per row. Empty `skipped` unless skipped (a
 // constant column, too few valid rows). The figures are counted in one pass over the
 // valid rows with screen::at_from_counts (a tie at a threshold that takes every row in
 // is measured with screen::switchover itself).
-RankEntry rank_column(const std::string& name, const std::vector<double>& values, const RankContext& ctx,
-                      Objective objective, std::string* skipped);
+RankEntry rank_column(const std::string& name, const std::vector<double>& values,
+                      const RankContext& ctx, Objective objective, std::string* skipped);
 
 // Spearman's rank correlation over the rows where both are non-NaN and mask holds.
 double spearman(const std::vector<double>& a, const std::vector<double>& b, const RowMask& mask);
 
-std::string render_text(const RankResult& r, std::size_t top);
-std::string render_json(const RankResult& r, std::size_t top);
-
-// Shared with suggest's renderers.
+// "switch-over" or "limit", as the reports name the objective.
 std::string objective_name(Objective o);
 
 }  // namespace mountscreen::discover

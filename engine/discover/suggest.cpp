@@ -7,7 +7,6 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
 
@@ -71,12 +70,14 @@ PairRows gather(const Table& t, std::size_t a, std::size_t b, const std::vector<
   return p;
 }
 
-void mark_good(PairRows& p, const Table& t, std::size_t a, std::size_t b, const std::vector<std::size_t>& rows,
-               double threshold, const std::vector<double>* extra) {
+void mark_good(PairRows& p, const Table& t, std::size_t a, std::size_t b,
+               const std::vector<std::size_t>& rows, double threshold,
+               const std::vector<double>* extra) {
   p.good.clear();
   p.bt = 0;
   for (const std::size_t i : rows) {
-    if (std::isnan(t.values[a][i]) || std::isnan(t.values[b][i]) || std::isnan(t.metric[i])) continue;
+    if (std::isnan(t.values[a][i]) || std::isnan(t.values[b][i]) || std::isnan(t.metric[i]))
+      continue;
     if (extra != nullptr && std::isnan((*extra)[i])) continue;
     const bool g = t.metric[i] <= threshold;
     p.good.push_back(g ? 1 : 0);
@@ -91,7 +92,8 @@ std::int64_t score_theta(const PairRows& p, double theta, std::size_t n, std::ve
   buf.resize(rows);
   std::size_t k = 0;
   if (p.pass.empty()) {
-    for (std::size_t i = 0; i < rows; ++i) buf[i] = with_flag(c * p.y[i] - s * p.x[i], p.good[i] != 0);
+    for (std::size_t i = 0; i < rows; ++i)
+      buf[i] = with_flag(c * p.y[i] - s * p.x[i], p.good[i] != 0);
     k = rows;
   } else {
     for (std::size_t i = 0; i < rows; ++i) {
@@ -103,7 +105,8 @@ std::int64_t score_theta(const PairRows& p, double theta, std::size_t n, std::ve
   return included_good(buf, n);
 }
 
-Scored sweep(const PairRows& p, std::size_t n, double from, double to, double step, std::vector<double>& buf) {
+Scored sweep(const PairRows& p, std::size_t n, double from, double to, double step,
+             std::vector<double>& buf) {
   Scored best;
   for (double th = from; th <= to + 1e-12; th += step) {
     const std::int64_t g = score_theta(p, th, n, buf);
@@ -127,7 +130,9 @@ double shortest_between(double lo, double hi) {
   return lo + (hi - lo) / 2.0;
 }
 
-double round_significant(double v, int digits) { return std::stod(fmt::format("{:.{}g}", v, digits)); }
+double round_significant(double v, int digits) {
+  return std::stod(fmt::format("{:.{}g}", v, digits));
+}
 
 // The line over columns a (x) and b (y) at theta, in the form whose slope is the
 // smaller: y direction m x + q, or x direction m y + q. q is solved afterwards.
@@ -148,7 +153,9 @@ Line line_at(const Table& t, std::size_t a, std::size_t b, const PairRows& p, do
   return l;
 }
 
-bool extra_holds(const ExtraLimit& e, double v) { return e.direction == "<=" ? v <= e.threshold : v >= e.threshold; }
+bool extra_holds(const ExtraLimit& e, double v) {
+  return e.direction == "<=" ? v <= e.threshold : v >= e.threshold;
+}
 
 // q such that the line includes exactly n of the rows (metric, x, y, extra valid; the
 // extra limit holding), or false when the rows cannot give n.
@@ -185,7 +192,8 @@ Figures part_figures(const screen::RuleSetRows& rows, const RowMask& mask, doubl
   r.n_rows = rows.n_rows;
   r.metric.assign(rows.metric.begin(), rows.metric.end());
   r.flags.resize(rows.flags.size());
-  for (std::size_t i = 0; i < rows.flags.size(); ++i) r.flags[i] = mask.empty() || mask[i] ? rows.flags[i] : 0;
+  for (std::size_t i = 0; i < rows.flags.size(); ++i)
+    r.flags[i] = mask.empty() || mask[i] ? rows.flags[i] : 0;
   Figures f;
   f.counts = screen::count(r);
   f.switch_over = screen::switchover(r);
@@ -199,8 +207,8 @@ std::optional<Interval> interval(std::vector<double> v) {
   return Interval{screen::percentile(v, 2.5), screen::percentile(v, 97.5)};
 }
 
-Bootstrap bootstrap(const screen::RuleSetRows& rule, const screen::RuleSetRows* ref, double limit, int resamples,
-                    std::uint64_t seed, exec::Executor* executor) {
+Bootstrap bootstrap(const screen::RuleSetRows& rule, const screen::RuleSetRows* ref, double limit,
+                    int resamples, std::uint64_t seed, exec::Executor* executor) {
   Bootstrap b;
   b.resamples = resamples;
   if (resamples <= 0) return b;
@@ -249,47 +257,60 @@ std::string fmt_num(double v) { return fmt::format("{}", v); }
 }  // namespace
 
 std::string line_text(const Line& l) {
-  return fmt::format("{} {} {} * {} {} {}", l.y, l.direction, fmt_num(l.m), l.x, l.q < 0 ? "-" : "+",
-                     fmt_num(std::abs(l.q)));
+  return fmt::format("{} {} {} * {} {} {}", l.y, l.direction, fmt_num(l.m), l.x,
+                     l.q < 0 ? "-" : "+", fmt_num(std::abs(l.q)));
 }
-
-namespace {
 
 std::string rpi_text(const Figures& f, bool limit) {
   if (limit) return f.limit ? fmt::format("{:.4f}", f.limit->rpi) : "-";
   return f.switch_over.defined ? fmt::format("{:.4f}", f.switch_over.at.rpi) : "-";
 }
 
-}  // namespace
+std::string candidate_text(const Candidate& c) {
+  std::string s = line_text(c.line);
+  if (c.extra)
+    s += fmt::format(" and {} {} {}", c.extra->column, c.extra->direction,
+                     fmt_num(c.extra->threshold));
+  return s;
+}
 
 double with_flag(double s, bool good) {
-  const std::uint64_t bits = (std::bit_cast<std::uint64_t>(s) & ~std::uint64_t{1}) | (good ? 1u : 0u);
+  const std::uint64_t bits =
+      (std::bit_cast<std::uint64_t>(s) & ~std::uint64_t{1}) | (good ? 1u : 0u);
   return std::bit_cast<double>(bits);
 }
 
 std::int64_t included_good(std::vector<double>& s, std::size_t n) {
   std::nth_element(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(n - 1), s.end());
   std::int64_t g = 0;
-  for (std::size_t i = 0; i < n; ++i) g += static_cast<std::int64_t>(std::bit_cast<std::uint64_t>(s[i]) & 1u);
+  for (std::size_t i = 0; i < n; ++i)
+    g += static_cast<std::int64_t>(std::bit_cast<std::uint64_t>(s[i]) & 1u);
   return g;
 }
 
-std::string rule_text(const std::string& metric, const Line& line, const std::optional<ExtraLimit>& extra,
+std::string rule_text(const std::string& metric, const Line& line,
+                      const std::optional<ExtraLimit>& extra,
                       const std::vector<std::string>& comments, const std::string& unit_y,
                       const std::string& unit_x) {
   std::string out;
   for (const auto& c : comments) out += c.empty() ? "#\n" : "# " + c + "\n";
   out += fmt::format("metric {}\n", metric);
-  const std::string per = unit_y.empty() && unit_x.empty() ? "" : fmt::format("{} per {}: ", unit_y.empty() ? "1" : unit_y, unit_x.empty() ? "1" : unit_x);
+  const std::string per = unit_y.empty() && unit_x.empty()
+                              ? ""
+                              : fmt::format("{} per {}: ", unit_y.empty() ? "1" : unit_y,
+                                            unit_x.empty() ? "1" : unit_x);
   out += fmt::format("param m = {}  # {}slope of the line\n", fmt_num(line.m), per);
-  out += fmt::format("param q = {}  # {}offset of the line\n", fmt_num(line.q), unit_y.empty() ? "" : unit_y + ": ");
-  if (extra) out += fmt::format("param t = {}  # threshold of the single limit\n", fmt_num(extra->threshold));
+  out += fmt::format("param q = {}  # {}offset of the line\n", fmt_num(line.q),
+                     unit_y.empty() ? "" : unit_y + ": ");
+  if (extra)
+    out +=
+        fmt::format("param t = {}  # threshold of the single limit\n", fmt_num(extra->threshold));
   out += fmt::format("require line: {} {} m * {} + q\n", line.y, line.direction, line.x);
   if (extra) out += fmt::format("require limit: {} {} t\n", extra->column, extra->direction);
   return out;
 }
 
-SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
+SuggestResult suggest(const io::Dataset& data, const SuggestRequest& req) {
   SuggestResult res;
   res.dataset = data.path();
   res.n_rows = data.num_rows();
@@ -311,11 +332,14 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
     const bool valid = !std::isnan(ids.metric[i]);
     all_valid += valid ? 1 : 0;
     search_valid += valid && search[i] ? 1 : 0;
-    if (!target.reference_flags.empty() && search[i] && (target.reference_flags[i] & screen::kIncluded)) ++search_ref;
+    if (!target.reference_flags.empty() && search[i] &&
+        (target.reference_flags[i] & screen::kIncluded))
+      ++search_ref;
   }
   res.search_n = target.reference_flags.empty()
-                     ? static_cast<std::int64_t>(std::llround(static_cast<double>(target.n) * static_cast<double>(search_valid) /
-                                                              static_cast<double>(std::max<std::int64_t>(all_valid, 1))))
+                     ? static_cast<std::int64_t>(std::llround(
+                           static_cast<double>(target.n) * static_cast<double>(search_valid) /
+                           static_cast<double>(std::max<std::int64_t>(all_valid, 1))))
                      : search_ref;
   check_inclusion(res.search_n, search_valid, "on the search part");
 
@@ -332,14 +356,16 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
   for (std::size_t i = 0; i < res.ranking.columns.size() && i < req.top_k; ++i)
     names.push_back(res.ranking.columns[i].column);
   if (names.size() < 2) {
-    bad_input("discover-no-column", fmt::format("{} has fewer than two columns to pair", data.path()),
+    bad_input("discover-no-column",
+              fmt::format("{} has fewer than two columns to pair", data.path()),
               "a line needs two non-constant numeric columns");
   }
   const Table t = read_table(data, target.metric, names);
 
   // The rows of the search part and its sample.
   std::vector<std::size_t> search_rows, sample_rows;
-  const double share = static_cast<double>(kSampleRows) / static_cast<double>(std::max<std::int64_t>(search_valid, 1));
+  const double share = static_cast<double>(kSampleRows) /
+                       static_cast<double>(std::max<std::int64_t>(search_valid, 1));
   for (std::size_t i = 0; i < rows; ++i) {
     if (!search[i] || std::isnan(t.metric[i])) continue;
     search_rows.push_back(i);
@@ -370,8 +396,10 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
     const std::size_t n = std::min(n_of(p.x.size()), p.x.size() - 1);
     std::vector<double> m;
     for (const std::size_t i : sample_rows)
-      if (!std::isnan(t.values[ps.a][i]) && !std::isnan(t.values[ps.b][i])) m.push_back(t.metric[i]);
-    mark_good(p, t, ps.a, ps.b, sample_rows, good_threshold(m, n, req.objective, target.limit), nullptr);
+      if (!std::isnan(t.values[ps.a][i]) && !std::isnan(t.values[ps.b][i]))
+        m.push_back(t.metric[i]);
+    mark_good(p, t, ps.a, ps.b, sample_rows, good_threshold(m, n, req.objective, target.limit),
+              nullptr);
     std::vector<double> buf;
     const Scored coarse = sweep(p, n, 0.0, 2 * std::numbers::pi - 4 * kDeg, 4 * kDeg, buf);
     ps.best = sweep(p, n, coarse.theta - 3.5 * kDeg, coarse.theta + 3.5 * kDeg, 0.5 * kDeg, buf);
@@ -402,7 +430,8 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
       if (!std::isnan(t.values[f.a][i]) && !std::isnan(t.values[f.b][i])) m.push_back(t.metric[i]);
     const auto n = static_cast<std::size_t>(res.search_n);
     if (n >= p.x.size()) return;
-    mark_good(p, t, f.a, f.b, search_rows, good_threshold(m, n, req.objective, target.limit), nullptr);
+    mark_good(p, t, f.a, f.b, search_rows, good_threshold(m, n, req.objective, target.limit),
+              nullptr);
     std::vector<double> buf;
     const double th = pairs[k].best.theta;
     const Scored s1 = sweep(p, n, th - 1.5 * kDeg, th + 1.5 * kDeg, 0.1 * kDeg, buf);
@@ -439,7 +468,8 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
       // The column over the pair's rows (a NaN there: the row fails the limit).
       std::vector<double> v;
       for (const std::size_t i : search_rows)
-        if (!std::isnan(t.values[w.a][i]) && !std::isnan(t.values[w.b][i])) v.push_back(t.values[c][i]);
+        if (!std::isnan(t.values[w.a][i]) && !std::isnan(t.values[w.b][i]))
+          v.push_back(t.values[c][i]);
       std::vector<double> sorted;
       for (const double x : v)
         if (!std::isnan(x)) sorted.push_back(x);
@@ -450,14 +480,17 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
           const auto kept = static_cast<std::size_t>(keep * static_cast<double>(sorted.size()));
           if (kept <= n || kept >= sorted.size()) continue;
           const bool le = std::string(dir) == "<=";
-          const double thr = le ? sorted[kept - 1] + (sorted[kept] - sorted[kept - 1]) / 2.0
-                                : sorted[sorted.size() - kept - 1] +
-                                      (sorted[sorted.size() - kept] - sorted[sorted.size() - kept - 1]) / 2.0;
+          const double thr =
+              le ? sorted[kept - 1] + (sorted[kept] - sorted[kept - 1]) / 2.0
+                 : sorted[sorted.size() - kept - 1] +
+                       (sorted[sorted.size() - kept] - sorted[sorted.size() - kept - 1]) / 2.0;
           const ExtraLimit e{names[c], dir, thr};
           w.rows.pass.assign(v.size(), 0);
-          for (std::size_t i = 0; i < v.size(); ++i) w.rows.pass[i] = !std::isnan(v[i]) && extra_holds(e, v[i]);
+          for (std::size_t i = 0; i < v.size(); ++i)
+            w.rows.pass[i] = !std::isnan(v[i]) && extra_holds(e, v[i]);
           std::vector<double> buf;
-          const Scored s = sweep(w.rows, n, w.best.theta - 1.0 * kDeg, w.best.theta + 1.0 * kDeg, 0.25 * kDeg, buf);
+          const Scored s = sweep(w.rows, n, w.best.theta - 1.0 * kDeg, w.best.theta + 1.0 * kDeg,
+                                 0.25 * kDeg, buf);
           const double rpi = rpi_of(s.g, w.n, w.bt);
           if (!std::isnan(rpi) && rpi < best_rpi - 1e-12) {
             best_rpi = rpi;
@@ -485,26 +518,29 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
     const auto& xv = t.column(c.line.x);
     const std::vector<double>* ev = c.extra ? &t.column(c.extra->column) : nullptr;
     for (std::size_t i = 0; i < rows; ++i) {
-      const bool valid = search[i] && !std::isnan(t.metric[i]) && !std::isnan(yv[i]) && !std::isnan(xv[i]) &&
-                         (ev == nullptr || !std::isnan((*ev)[i]));
+      const bool valid = search[i] && !std::isnan(t.metric[i]) && !std::isnan(yv[i]) &&
+                         !std::isnan(xv[i]) && (ev == nullptr || !std::isnan((*ev)[i]));
       const double rhs = c.line.m * xv[i] + c.line.q;
       bool in = c.line.direction == "<=" ? yv[i] <= rhs : yv[i] >= rhs;
       if (ev != nullptr) in = in && extra_holds(*c.extra, (*ev)[i]);
-      sc.flags()[i] = static_cast<std::uint8_t>(valid ? screen::kValid | (in ? screen::kIncluded : 0) : 0);
+      sc.flags()[i] =
+          static_cast<std::uint8_t>(valid ? screen::kValid | (in ? screen::kIncluded : 0) : 0);
     }
     c.search = sc.score(target.limit);
     // A pair of twins (or of columns proportional row for row) gives the same included
     // set again: listed once.
-    const bool again = std::any_of(res.candidates.begin(), res.candidates.end(), [&](const Candidate& o) {
-      return o.search.counts.included == c.search.counts.included &&
-             o.search.switch_over.at.at_i == c.search.switch_over.at.at_i &&
-             o.search.switch_over.at.bt_e == c.search.switch_over.at.bt_e &&
-             (!o.search.limit || o.search.limit->at_i == c.search.limit->at_i);
-    });
+    const bool again =
+        std::any_of(res.candidates.begin(), res.candidates.end(), [&](const Candidate& o) {
+          return o.search.counts.included == c.search.counts.included &&
+                 o.search.switch_over.at.at_i == c.search.switch_over.at.at_i &&
+                 o.search.switch_over.at.bt_e == c.search.switch_over.at.bt_e &&
+                 (!o.search.limit || o.search.limit->at_i == c.search.limit->at_i);
+        });
     if (!again) res.candidates.push_back(std::move(c));
   }
   if (res.candidates.empty()) {
-    bad_input("discover-no-column", "no line over the searched pairs includes the target number of setups",
+    bad_input("discover-no-column",
+              "no line over the searched pairs includes the target number of setups",
               "check the inclusion against the valid rows");
   }
 
@@ -512,22 +548,23 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
   const Candidate& w = res.candidates.front();
   std::vector<std::string> comments = {
       "Suggested by `screen suggest` (docs/discovery.md): the line over a pair of quantities that",
-      fmt::format("includes {} setups ({}) with the lowest {} RPI found.", target.n, target.n_source,
-                  objective_name(req.objective)),
-      fmt::format("Dataset: {} ({} rows); searched {} pairs of the top {} ranked columns", data.path(),
-                  res.n_rows, res.pairs, names.size()),
-      fmt::format("on the search part ({} of the rows by id, seed {}; --holdout {:g}).", 1.0 - req.holdout,
-                  req.seed, req.holdout),
+      fmt::format("includes {} setups ({}) with the lowest {} RPI found.", target.n,
+                  target.n_source, objective_name(req.objective)),
+      fmt::format("Dataset: {} ({} rows); searched {} pairs of the top {} ranked columns",
+                  data.path(), res.n_rows, res.pairs, names.size()),
+      fmt::format("on the search part ({} of the rows by id, seed {}; --holdout {:g}).",
+                  1.0 - req.holdout, req.seed, req.holdout),
   };
   if (!req.command.empty()) comments.push_back("  " + req.command);
   comments.emplace_back("");
   comments.emplace_back("Runners-up (switch-over RPI / limit RPI on the search part):");
   for (std::size_t k = 1; k < res.candidates.size() && k < 6; ++k) {
     const Candidate& c = res.candidates[k];
-    comments.push_back(fmt::format("  {}   {} / {}", line_text(c.line), rpi_text(c.search, false), rpi_text(c.search, true)));
+    comments.push_back(fmt::format("  {}   {} / {}", line_text(c.line), rpi_text(c.search, false),
+                                   rpi_text(c.search, true)));
   }
-  const std::string head = rule_text(target.metric, w.line, w.extra, comments, column_unit(data, w.line.y),
-                                     column_unit(data, w.line.x));
+  const std::string head = rule_text(target.metric, w.line, w.extra, comments,
+                                     column_unit(data, w.line.y), column_unit(data, w.line.x));
   io::write_file_atomically(req.rule_path, head);
   expr::RuleSet rule = screen::load_rules(req.rule_path, data);
   std::optional<expr::RuleSet> ref;
@@ -568,143 +605,33 @@ SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& req) {
                             : static_cast<std::int64_t>(std::count(mask->begin(), mask->end(), 1));
     if (ref_rows != nullptr) pf.reference = part_figures(*ref_rows, *mask, target.limit);
     auto line = [&](const Figures& f) {
-      return fmt::format("{} incl, T* {}, RPI {}, limit RPI {}", f.counts.included,
-                         f.switch_over.defined ? fmt::format("{:.6g}", f.switch_over.at.threshold) : "-",
-                         rpi_text(f, false), rpi_text(f, true));
+      return fmt::format(
+          "{} incl, T* {}, RPI {}, limit RPI {}", f.counts.included,
+          f.switch_over.defined ? fmt::format("{:.6g}", f.switch_over.at.threshold) : "-",
+          rpi_text(f, false), rpi_text(f, true));
     };
     figures += fmt::format("#   {:<6} {:>8} rows: {}", name, pf.rows, line(pf.rule));
     if (pf.reference) figures += fmt::format("   (reference: {})", line(*pf.reference));
     figures += "\n";
     res.parts.push_back(std::move(pf));
   }
-  res.bootstrap = bootstrap(rule_rows, ref_rows, target.limit, req.bootstrap, req.seed, req.executor);
+  res.bootstrap =
+      bootstrap(rule_rows, ref_rows, target.limit, req.bootstrap, req.seed, req.executor);
   if (res.bootstrap.switch_over_rpi) {
-    figures += fmt::format("#   bootstrap ({} resamples), 95 % interval of the switch-over RPI: [{:.4f}, {:.4f}]\n",
-                           res.bootstrap.resamples, res.bootstrap.switch_over_rpi->lo, res.bootstrap.switch_over_rpi->hi);
+    figures += fmt::format(
+        "#   bootstrap ({} resamples), 95 % interval of the switch-over RPI: [{:.4f}, {:.4f}]\n",
+        res.bootstrap.resamples, res.bootstrap.switch_over_rpi->lo,
+        res.bootstrap.switch_over_rpi->hi);
   }
   // The figures go after the rule's first comment block, before `metric`.
   const auto at = head.find("\nmetric ");
   res.rule_text = head.substr(0, at) + figures.substr(0, figures.size() - 1) + head.substr(at);
   io::write_file_atomically(req.rule_path, res.rule_text);
   res.compare = std::move(run.report);
-  for (auto& rs : res.compare.rule_sets) rs.path = rs.path == req.rule_path ? req.rule_path : rs.path;
+  for (auto& rs : res.compare.rule_sets)
+    rs.path = rs.path == req.rule_path ? req.rule_path : rs.path;
   res.target.reference_flags.clear();
   return res;
-}
-
-namespace {
-
-nlohmann::ordered_json number(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
-}
-
-nlohmann::ordered_json figures_json(const Figures& f) {
-  nlohmann::ordered_json j;
-  j["n_valid"] = f.counts.valid;
-  j["n_included"] = f.counts.included;
-  if (f.switch_over.defined)
-    j["switch_over"] = {{"value", number(f.switch_over.at.threshold)}, {"RPI", number(f.switch_over.at.rpi)}};
-  else
-    j["switch_over"] = {{"value", nullptr}, {"RPI", nullptr}, {"reason", f.switch_over.reason}};
-  if (f.limit)
-    j["limit"] = {{"value", number(f.limit->threshold)}, {"RPI", number(f.limit->rpi)}};
-  else
-    j["limit"] = {{"value", nullptr}, {"RPI", nullptr}};
-  return j;
-}
-
-nlohmann::ordered_json interval_json(const std::optional<Interval>& i) {
-  if (!i) return nullptr;
-  return nlohmann::ordered_json::array({number(i->lo), number(i->hi)});
-}
-
-std::string rule_of(const Candidate& c) {
-  std::string s = line_text(c.line);
-  if (c.extra) s += fmt::format(" and {} {} {}", c.extra->column, c.extra->direction, fmt_num(c.extra->threshold));
-  return s;
-}
-
-}  // namespace
-
-std::string render_json(const SuggestResult& r) {
-  nlohmann::ordered_json j;
-  j["dataset"] = r.dataset;
-  j["metric"] = r.target.metric;
-  j["n_rows"] = r.n_rows;
-  j["n_included"] = r.target.n;
-  j["inclusion"] = r.target.n_source;
-  j["limit"] = {{"value", number(r.target.limit)}, {"source", r.target.limit_source}};
-  j["objective"] = objective_name(r.objective);
-  j["search_n_included"] = r.search_n;
-  j["pairs"] = r.pairs;
-  j["columns"] = r.searched;
-  auto& cands = j["candidates"] = nlohmann::ordered_json::array();
-  for (const Candidate& c : r.candidates) {
-    nlohmann::ordered_json e;
-    e["rule"] = rule_of(c);
-    e["y"] = c.line.y;
-    e["x"] = c.line.x;
-    e["direction"] = c.line.direction;
-    e["m"] = c.line.m;
-    e["q"] = c.line.q;
-    if (c.extra)
-      e["limit_term"] = {{"column", c.extra->column}, {"direction", c.extra->direction}, {"threshold", c.extra->threshold}};
-    e["search"] = figures_json(c.search);
-    cands.push_back(std::move(e));
-  }
-  auto& parts = j["winner"] = nlohmann::ordered_json::object();
-  for (const PartFigures& p : r.parts) {
-    nlohmann::ordered_json e = figures_json(p.rule);
-    e["n_rows"] = p.rows;
-    if (p.reference) e["reference"] = figures_json(*p.reference);
-    parts[p.part] = std::move(e);
-  }
-  j["bootstrap"] = {{"resamples", r.bootstrap.resamples},
-                    {"switch_over_RPI", interval_json(r.bootstrap.switch_over_rpi)},
-                    {"limit_RPI", interval_json(r.bootstrap.limit_rpi)},
-                    {"switch_over_RPI_minus_reference", interval_json(r.bootstrap.switch_over_delta)},
-                    {"limit_RPI_minus_reference", interval_json(r.bootstrap.limit_delta)}};
-  j["compare"] = nlohmann::ordered_json::parse(screen::render_json(r.compare));
-  return j.dump(2) + "\n";
-}
-
-std::string render_text(const SuggestResult& r) {
-  std::string out = fmt::format(
-      "suggest: {} pairs of the top {} columns of {}, at {} included ({}; {} on the search part), by the {} RPI\n\n",
-      r.pairs, r.columns, r.dataset,
-      r.target.n, r.target.n_source, r.search_n, objective_name(r.objective));
-  out += fmt::format("{:>4}  {:<64} {:>8} {:>8}\n", "rank", "requirement (search part)", "RPI*", "limit");
-  for (std::size_t k = 0; k < r.candidates.size(); ++k) {
-    const Candidate& c = r.candidates[k];
-    out += fmt::format("{:>4}  {:<64} {:>8} {:>8}\n", k + 1, rule_of(c), rpi_text(c.search, false),
-                       rpi_text(c.search, true));
-  }
-  if (r.terms >= 2 && !r.candidates.front().extra)
-    out += "\n--terms 2: no single limit on another of the columns improved the winner's line on the search part\n";
-  out += "\nthe winner on each part (included; switch-over RPI; limit RPI):\n";
-  for (const PartFigures& p : r.parts) {
-    out += fmt::format("  {:<6} {:>8} rows: {:>8} incl  {}  {}", p.part, p.rows, p.rule.counts.included,
-                       rpi_text(p.rule, false), rpi_text(p.rule, true));
-    if (p.reference)
-      out += fmt::format("    reference: {:>8} incl  {}  {}", p.reference->counts.included, rpi_text(*p.reference, false),
-                         rpi_text(*p.reference, true));
-    out += "\n";
-  }
-  const Bootstrap& b = r.bootstrap;
-  if (b.switch_over_rpi) {
-    out += fmt::format("  bootstrap ({} resamples of the whole dataset), 95 % intervals: switch-over RPI [{:.4f}, {:.4f}]",
-                       b.resamples, b.switch_over_rpi->lo, b.switch_over_rpi->hi);
-    if (b.limit_rpi) out += fmt::format(", limit RPI [{:.4f}, {:.4f}]", b.limit_rpi->lo, b.limit_rpi->hi);
-    out += "\n";
-    if (b.switch_over_delta)
-      out += fmt::format("  minus the reference's: switch-over [{:+.4f}, {:+.4f}]", b.switch_over_delta->lo,
-                         b.switch_over_delta->hi);
-    if (b.limit_delta) out += fmt::format(", limit [{:+.4f}, {:+.4f}]", b.limit_delta->lo, b.limit_delta->hi);
-    if (b.switch_over_delta) out += "\n";
-  }
-  out += "\nthe written rule on the whole dataset (as `screen compare` prints it):\n";
-  out += screen::render_compare_text(r.compare);
-  return out;
 }
 
 }  // namespace mountscreen::discover

@@ -23,8 +23,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/exec/executor.hpp"
 #include "engine/discover/rank.hpp"
+#include "engine/exec/executor.hpp"
 #include "engine/screen/screening.hpp"
 
 namespace mountscreen::discover {
@@ -43,8 +43,8 @@ struct ExtraLimit {  // --terms 2: `column direction threshold` beside the line
 struct Candidate {
   Line line;
   std::optional<ExtraLimit> extra;
-  double theta = 0.0;     // rad, the direction the search found (standardised plane)
-  Figures search;         // on the search part, at its inclusion
+  double theta = 0.0;  // rad, the direction the search found (standardised plane)
+  Figures search;      // on the search part, at its inclusion
 };
 
 struct PartFigures {
@@ -60,8 +60,8 @@ struct Interval {
 
 struct Bootstrap {
   int resamples = 0;
-  std::optional<Interval> switch_over_rpi, limit_rpi;          // of the rule
-  std::optional<Interval> switch_over_delta, limit_delta;      // rule - reference, paired
+  std::optional<Interval> switch_over_rpi, limit_rpi;      // of the rule
+  std::optional<Interval> switch_over_delta, limit_delta;  // rule - reference, paired
 };
 
 struct SuggestRequest {
@@ -73,7 +73,7 @@ struct SuggestRequest {
   double holdout = 0.3;
   std::uint64_t seed = 1;
   int bootstrap = 200;
-  std::size_t candidates = 10;  // listed
+  std::size_t candidates = 10;         // listed
   exec::Executor* executor = nullptr;  // the search's threads (not owned; null: the caller's)
   std::string rule_path;  // where the winner is written (its figures are measured from it)
   std::string command;    // the command line, for the file's comments
@@ -86,9 +86,9 @@ struct SuggestResult {
   Objective objective = Objective::switch_over;
   std::int64_t search_n = 0;  // the inclusion on the search part
   int terms = 1;
-  RankResult ranking;         // on the search part: the columns searched are its top K
-  std::size_t pairs = 0;      // pairs searched
-  std::size_t columns = 0;    // columns paired
+  RankResult ranking;                 // on the search part: the columns searched are its top K
+  std::size_t pairs = 0;              // pairs searched
+  std::size_t columns = 0;            // columns paired
   std::vector<std::string> searched;  // their names, in rank order
   std::vector<Candidate> candidates;  // best first; [0] is the winner
   std::string rule_text;              // the winner as a .req file
@@ -98,7 +98,7 @@ struct SuggestResult {
 };
 
 // Searches, writes request.rule_path and measures it. Throws InputError as rank does.
-SuggestResult suggest(const screen::Dataset& data, const SuggestRequest& request);
+SuggestResult suggest(const io::Dataset& data, const SuggestRequest& request);
 
 // The included set's score G (rows with good[i] among the n smallest s_i), the search's
 // inner step, exposed for the tests: s[i] of the rows, good[i] in {0, 1}; s is reordered.
@@ -108,14 +108,17 @@ double with_flag(double s, bool good);
 
 // The rule text: `metric`, `param m`, `param q` and the `require` line(s), after
 // `comments` (each line prefixed with "# ").
-std::string rule_text(const std::string& metric, const Line& line, const std::optional<ExtraLimit>& extra,
+std::string rule_text(const std::string& metric, const Line& line,
+                      const std::optional<ExtraLimit>& extra,
                       const std::vector<std::string>& comments, const std::string& unit_y,
                       const std::string& unit_x);
 
 // `y <= m * x + q` with q's sign folded in (`- 0.1`, not `+ -0.1`).
 std::string line_text(const Line& l);
 
-std::string render_text(const SuggestResult& r);
-std::string render_json(const SuggestResult& r);
+// The candidate's rule: its line, and its single limit when it has one.
+std::string candidate_text(const Candidate& c);
+// The switch-over (limit = false) or limit RPI to 4 decimals, "-" when undefined.
+std::string rpi_text(const Figures& f, bool limit);
 
 }  // namespace mountscreen::discover

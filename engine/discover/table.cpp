@@ -17,7 +17,7 @@ namespace mountscreen::discover {
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-std::string metadata_value(const screen::Dataset& data, const std::string& key) {
+std::string metadata_value(const io::Dataset& data, const std::string& key) {
   for (const auto& [k, v] : data.metadata()) {
     if (k == key) return v;
   }
@@ -40,7 +40,7 @@ std::uint64_t splitmix64(std::uint64_t x) {
   throw InputError(std::move(d));
 }
 
-std::vector<std::string> candidate_columns(const screen::Dataset& data, const std::string& metric,
+std::vector<std::string> candidate_columns(const io::Dataset& data, const std::string& metric,
                                            bool params) {
   std::vector<std::string> skip = {metric, "id", "status"};
   if (!params) {
@@ -56,7 +56,8 @@ std::vector<std::string> candidate_columns(const screen::Dataset& data, const st
   }
   std::vector<std::string> out;
   for (const auto& c : data.columns()) {
-    if (c.numeric && std::find(skip.begin(), skip.end(), c.name) == skip.end()) out.push_back(c.name);
+    if (c.numeric && std::find(skip.begin(), skip.end(), c.name) == skip.end())
+      out.push_back(c.name);
   }
   if (out.empty()) {
     Diagnostic d;
@@ -71,7 +72,7 @@ std::vector<std::string> candidate_columns(const screen::Dataset& data, const st
   return out;
 }
 
-std::string column_unit(const screen::Dataset& data, const std::string& column) {
+std::string column_unit(const io::Dataset& data, const std::string& column) {
   const std::string json = metadata_value(data, "mountscreen.units");
   if (json.empty()) return {};
   const auto j = nlohmann::json::parse(json, nullptr, false);
@@ -85,7 +86,7 @@ const std::vector<double>& Table::column(const std::string& name) const {
   return values[static_cast<std::size_t>(it - names.begin())];
 }
 
-void read_columns(const screen::Dataset& data, const std::vector<std::string>& names,
+void read_columns(const io::Dataset& data, const std::vector<std::string>& names,
                   std::vector<std::vector<double>>& out) {
   const auto rows = static_cast<std::size_t>(data.num_rows());
   out.resize(names.size());
@@ -93,7 +94,7 @@ void read_columns(const screen::Dataset& data, const std::vector<std::string>& n
   std::vector<std::size_t> begin(data.num_batches() + 1, 0);
   for (std::size_t b = 0; b < data.num_batches(); ++b) begin[b + 1] = begin[b] + data.batch_rows(b);
   for (std::size_t b = 0; b < data.num_batches(); ++b) {
-    const screen::DoubleBatch batch = data.read(b, names);
+    const io::DoubleBatch batch = data.read(b, names);
     for (std::size_t k = 0; k < names.size(); ++k) {
       double* dst = out[k].data() + begin[b];
       const auto& v = batch.values[k];
@@ -103,7 +104,7 @@ void read_columns(const screen::Dataset& data, const std::vector<std::string>& n
   }
 }
 
-Table read_table(const screen::Dataset& data, const std::string& metric,
+Table read_table(const io::Dataset& data, const std::string& metric,
                  const std::vector<std::string>& names) {
   Table t;
   t.rows = data.num_rows();
@@ -165,18 +166,21 @@ namespace mountscreen::discover {
 
 void check_inclusion(std::int64_t n, std::int64_t valid, const std::string& source) {
   if (valid <= 0) {
-    bad_input("discover-no-valid-row", "every row of the dataset is invalid (metric or quantities NaN/NULL)",
+    bad_input("discover-no-valid-row",
+              "every row of the dataset is invalid (metric or quantities NaN/NULL)",
               "check the dataset's status column: `screen inspect DATA`");
   }
   if (n < 1 || n > valid - 1) {
     bad_input("discover-inclusion",
-              fmt::format("the inclusion {} ({}) is outside [1, {}] (the valid rows - 1)", n, source, valid - 1),
-              "give --included N with 1 <= N < valid rows, --fraction F in (0, 1), or --match-included REF.req");
+              fmt::format("the inclusion {} ({}) is outside [1, {}] (the valid rows - 1)", n,
+                          source, valid - 1),
+              "give --included N with 1 <= N < valid rows, --fraction F in (0, 1), or "
+              "--match-included REF.req");
   }
 }
 
-Target resolve_target(const screen::Dataset& data, const Inclusion& inclusion,
-                      const LimitChoice& limit, const std::string& metric) {
+Target resolve_target(const io::Dataset& data, const Inclusion& inclusion, const LimitChoice& limit,
+                      const std::string& metric) {
   Target t;
   t.metric = metric;
   const int given = (inclusion.included ? 1 : 0) + (inclusion.fraction ? 1 : 0) +
@@ -238,8 +242,9 @@ Target resolve_target(const screen::Dataset& data, const Inclusion& inclusion,
     t.limit = screen::included_percentile(r, limit.percentile);
     t.limit_reference = limit_ref ? limit.from : inclusion.reference;
     t.percentile = limit.percentile;
-    t.limit_source = fmt::format("{:g}th percentile of {} over the setups {} includes", limit.percentile,
-                                 t.metric, limit_ref ? limit.from : inclusion.reference);
+    t.limit_source =
+        fmt::format("{:g}th percentile of {} over the setups {} includes", limit.percentile,
+                    t.metric, limit_ref ? limit.from : inclusion.reference);
   }
   return t;
 }

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "engine/exec/executor.hpp"
-#include "engine/screen/dataset.hpp"
+#include "engine/io/dataset.hpp"
 #include "engine/screen/metrics.hpp"
 
 namespace mountscreen::discover {
@@ -19,11 +19,11 @@ namespace mountscreen::discover {
 // The numeric columns a search may use: every one but the metric, `id` and `status`;
 // the varied mount parameters (the `mountscreen.parameters` metadata of a generated
 // dataset) only with `params`. Throws InputError (discover-no-column) when none is left.
-std::vector<std::string> candidate_columns(const screen::Dataset& data, const std::string& metric,
+std::vector<std::string> candidate_columns(const io::Dataset& data, const std::string& metric,
                                            bool params);
 
 // The units of the columns (`mountscreen.units` metadata), "" when unknown.
-std::string column_unit(const screen::Dataset& data, const std::string& column);
+std::string column_unit(const io::Dataset& data, const std::string& column);
 
 // Columns held in memory, one double per row in file order (NaN: NULL or NaN).
 // Memory: 8 bytes per row and column.
@@ -37,12 +37,13 @@ struct Table {
   [[nodiscard]] const std::vector<double>& column(const std::string& name) const;
 };
 
-// Reads the metric, the ids and `names` (every batch). Batches are read in order (the reader decodes each on its own threads).
-Table read_table(const screen::Dataset& data, const std::string& metric,
+// Reads the metric, the ids and `names` (every batch). Batches are read in order (the reader
+// decodes each on its own threads).
+Table read_table(const io::Dataset& data, const std::string& metric,
                  const std::vector<std::string>& names);
 
 // Reads `names` alone (no metric, no ids) into `out` (resized to names.size()).
-void read_columns(const screen::Dataset& data, const std::vector<std::string>& names,
+void read_columns(const io::Dataset& data, const std::vector<std::string>& names,
                   std::vector<std::vector<double>>& out);
 
 // The held-out split: a row is in the check part when a hash of (id, seed) falls
@@ -100,10 +101,10 @@ namespace mountscreen::discover {
 // inclusion (--match-included) and the limit threshold.
 struct Target {
   std::string metric;
-  std::int64_t n = 0;                          // included setups (whole dataset)
-  std::string n_source;                        // how n was chosen, in words
-  std::string reference;                       // REF.req of --match-included, or ""
-  std::vector<std::uint8_t> reference_flags;   // per row: screen::kValid | kIncluded of REF
+  std::int64_t n = 0;                         // included setups (whole dataset)
+  std::string n_source;                       // how n was chosen, in words
+  std::string reference;                      // REF.req of --match-included, or ""
+  std::vector<std::uint8_t> reference_flags;  // per row: screen::kValid | kIncluded of REF
   double limit = std::numeric_limits<double>::quiet_NaN();  // NaN: no limit figures
   std::string limit_source;
   std::string limit_reference;  // the rule file the limit is a percentile over, or ""
@@ -121,8 +122,8 @@ struct LimitChoice {
 // comes from the --match-included reference, as --limit-from would; with neither there
 // are no limit figures. `metric` is used when no rule file names one. Throws InputError:
 // discover-inclusion (n outside [1, rows - 1]), discover-no-valid-row (every row invalid).
-Target resolve_target(const screen::Dataset& data, const Inclusion& inclusion,
-                      const LimitChoice& limit, const std::string& metric);
+Target resolve_target(const io::Dataset& data, const Inclusion& inclusion, const LimitChoice& limit,
+                      const std::string& metric);
 
 // n checked against the valid rows (`valid`): InputError discover-inclusion.
 void check_inclusion(std::int64_t n, std::int64_t valid, const std::string& source);

@@ -6,13 +6,16 @@
 # library at build time, so a report is one file that needs no network. So is the
 # scatterplots' point painter, WebAssembly assembled from cloud.wat with the pinned wabt
 # (compile_kernel.mjs).
+# The text, JSON and table renderings (what screen, compare and tune print, and the
+# --explain table) need no web assets and are built in either case.
+set(REPORT_TEXT_SOURCES screen_text.cpp tune_text.cpp explain_table.cpp discovery_text.cpp)
 if(NOT MOUNTSCREEN_BUILD_REPORT)
   # Configured without the report (no Node.js needed): the same library with assets
   # that stop every --report with report-not-built (docs/errors.md).
-  add_library(mountscreen_report report.cpp report_page.cpp report_unavailable.cpp)
+  add_library(mountscreen_report report.cpp report_page.cpp report_unavailable.cpp ${REPORT_TEXT_SOURCES})
   target_include_directories(mountscreen_report PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_link_libraries(mountscreen_report
-    PUBLIC mountscreen_screen
+    PUBLIC mountscreen_screen mountscreen_discover
     PRIVATE nlohmann_json::nlohmann_json mountscreen_fmt mountscreen_options)
   return()
 endif()
@@ -99,7 +102,7 @@ report_embed(${REPORT_CHARTS_CPP} chart_templates "Embedding the compiled charts
 set(REPORT_KERNEL_CPP ${CMAKE_CURRENT_BINARY_DIR}/report_kernel.cpp)
 report_embed(${REPORT_KERNEL_CPP} cloud_kernel "Embedding the point cloud painter into the report" ${REPORT_KERNEL_B64})
 
-add_library(mountscreen_report report.cpp report_page.cpp discovery_report.cpp ${REPORT_ASSETS_CPP} ${REPORT_CHARTS_CPP} ${REPORT_KERNEL_CPP})
+add_library(mountscreen_report report.cpp report_page.cpp discovery_report.cpp ${REPORT_TEXT_SOURCES} ${REPORT_ASSETS_CPP} ${REPORT_CHARTS_CPP} ${REPORT_KERNEL_CPP})
 target_include_directories(mountscreen_report PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(mountscreen_report
   PUBLIC mountscreen_screen mountscreen_discover

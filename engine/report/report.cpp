@@ -29,7 +29,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Slots in order of first appearance.
 void collect_slots(const expr::BoundExpr& e, std::vector<int>& out) {
-  if (e.op == expr::Op::column && std::find(out.begin(), out.end(), e.slot) == out.end()) out.push_back(e.slot);
+  if (e.op == expr::Op::column && std::find(out.begin(), out.end(), e.slot) == out.end())
+    out.push_back(e.slot);
   for (const auto& a : e.args) collect_slots(a, out);
 }
 
@@ -81,7 +82,8 @@ double median_abs(std::vector<double> v) {
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 std::string base64(const std::vector<std::uint8_t>& bytes) {
-  static constexpr char kAlphabet[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  static constexpr char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
   std::string out;
   out.reserve((bytes.size() + 2) / 3 * 4);
   for (std::size_t i = 0; i < bytes.size(); i += 3) {
@@ -113,8 +115,9 @@ json quantised(const std::vector<double>& v) {
   bytes.reserve(2 * v.size());
   for (double x : v) {
     const auto code = !std::isfinite(x) ? kMissingCode
-                      : hi > lo         ? static_cast<std::uint16_t>(std::lround((x - lo) / (hi - lo) * kCodes))
-                                        : std::uint16_t{0};
+                      : hi > lo
+                          ? static_cast<std::uint16_t>(std::lround((x - lo) / (hi - lo) * kCodes))
+                          : std::uint16_t{0};
     bytes.push_back(static_cast<std::uint8_t>(code & 0xff));
     bytes.push_back(static_cast<std::uint8_t>(code >> 8));
   }
@@ -125,7 +128,8 @@ json quantised(const std::vector<double>& v) {
 double quantile(std::vector<double> v, double f) {
   std::erase_if(v, [](double x) { return !std::isfinite(x); });
   if (v.empty()) return kNaN;
-  const std::size_t k = std::min(v.size() - 1, static_cast<std::size_t>(std::floor(f * static_cast<double>(v.size()))));
+  const std::size_t k = std::min(
+      v.size() - 1, static_cast<std::size_t>(std::floor(f * static_cast<double>(v.size()))));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }
@@ -143,21 +147,26 @@ std::string utc_now() {
 // the margin (expr::margin, positive = holds) is sampled along y at fixed x (and
 // along x when the condition depends on x only), and every sign change is refined by
 // bisection. Requirements that read other columns cannot be drawn in this plane.
-json boundary(const expr::RuleSet& rules, const expr::Requirement& req, const ScatterPair& p, double x0,
-              double x1, double y0, double y1) {
+json boundary(const expr::RuleSet& rules, const expr::Requirement& req, const ScatterPair& p,
+              double x0, double x1, double y0, double y1) {
   const auto names = columns_of(rules, req.condition);
   bool uses_x = false, uses_y = false;
   for (const auto& n : names) {
-    if (n == p.x) uses_x = true;
-    else if (n == p.y) uses_y = true;
-    else return nullptr;
+    if (n == p.x)
+      uses_x = true;
+    else if (n == p.y)
+      uses_y = true;
+    else
+      return nullptr;
   }
   if (!uses_x && !uses_y) return nullptr;
   std::vector<double> row(rules.columns.size(), kNaN);
   auto f = [&](double x, double y) {
     for (std::size_t s = 0; s < rules.columns.size(); ++s) {
-      if (rules.columns[s] == p.x) row[s] = x;
-      else if (rules.columns[s] == p.y) row[s] = y;
+      if (rules.columns[s] == p.x)
+        row[s] = x;
+      else if (rules.columns[s] == p.y)
+        row[s] = y;
     }
     return expr::margin(req.condition, row);
   };
@@ -173,8 +182,10 @@ json boundary(const expr::RuleSet& rules, const expr::Requirement& req, const Sc
         for (int k = 0; k < 60; ++k) {
           const double mid = 0.5 * (lo + hi);
           const double gm = g(mid);
-          if ((gm > 0) == (glo > 0)) lo = mid, glo = gm;
-          else hi = mid;
+          if ((gm > 0) == (glo > 0))
+            lo = mid, glo = gm;
+          else
+            hi = mid;
         }
         out.push_back(0.5 * (lo + hi));
       }
@@ -183,7 +194,9 @@ json boundary(const expr::RuleSet& rules, const expr::Requirement& req, const Sc
     return out;
   };
   json pts = json::array();
-  auto add = [&](int seg, double x, double y) { pts.push_back({{"seg", seg}, {"x", x}, {"y", y}}); };
+  auto add = [&](int seg, double x, double y) {
+    pts.push_back({{"seg", seg}, {"x", x}, {"y", y}});
+  };
   if (!uses_y) {  // vertical lines
     int seg = 0;
     for (double r : roots([&](double x) { return f(x, 0.5 * (y0 + y1)); }, x0, x1, 400)) {
@@ -242,7 +255,8 @@ std::optional<FamilyName> family_name(const std::string& name) {
     return out;
   }
   std::string rest = name;  // Gamma_RY_TX_RY, Gamma_5_1_5: index suffixes from the end
-  for (auto us = rest.rfind('_'); us != std::string::npos && us > 0 && out.indices.size() < 3; us = rest.rfind('_')) {
+  for (auto us = rest.rfind('_'); us != std::string::npos && us > 0 && out.indices.size() < 3;
+       us = rest.rfind('_')) {
     const int i = index_of(rest.substr(us + 1));
     if (i == 0) break;
     out.indices.insert(out.indices.begin(), i);
@@ -260,7 +274,8 @@ std::vector<std::string> spellings(const std::string& name) {
   std::vector<std::string> out{name};
   if (const auto f = family_name(name)) {
     std::string by_dof = f->family, numeric = f->family;
-    for (int i : f->indices) by_dof += "_" + dofs[static_cast<std::size_t>(i - 1)], numeric += "_" + std::to_string(i);
+    for (int i : f->indices)
+      by_dof += "_" + dofs[static_cast<std::size_t>(i - 1)], numeric += "_" + std::to_string(i);
     for (auto& s : {by_dof, numeric}) {
       if (std::find(out.begin(), out.end(), s) == out.end()) out.push_back(s);
     }
@@ -271,7 +286,7 @@ std::vector<std::string> spellings(const std::string& name) {
 // A --scatter name as the rule language writes it (Gamma[5][1][5], Coupling[TX][RY])
 // or as a dataset does (Gamma_RY_TX_RY, Gamma_5_1_5): the dataset's column, empty
 // when none.
-std::string resolve_column(const std::string& name, const screen::Dataset& data) {
+std::string resolve_column(const std::string& name, const io::Dataset& data) {
   for (const auto& s : spellings(name)) {
     if (data.has_column(s)) return s;
   }
@@ -280,7 +295,7 @@ std::string resolve_column(const std::string& name, const screen::Dataset& data)
 
 // report-unknown-column for `name`, with the closest column of the dataset (under any
 // spelling of the name) as "did you mean".
-Diagnostic unknown_column(const std::string& name, const screen::Dataset& data) {
+Diagnostic unknown_column(const std::string& name, const io::Dataset& data) {
   std::vector<std::string> columns;
   for (const auto& c : data.columns()) columns.push_back(c.name);
   std::optional<std::string> best;
@@ -294,12 +309,14 @@ Diagnostic unknown_column(const std::string& name, const screen::Dataset& data) 
   // Gama[5][1][5], Gamma_5_1_5 for Gama_5_1_5), which resolves to the same column.
   const auto typed = family_name(name);
   const auto found = best ? family_name(*best) : std::nullopt;
-  if (typed && found && typed->indices == found->indices) best = found->family + name.substr(typed->family.size());
+  if (typed && found && typed->indices == found->indices)
+    best = found->family + name.substr(typed->family.size());
   Diagnostic d;
   d.code = "report-unknown-column";
   d.message = fmt::format("no column '{}' in {}", name, data.path());
-  d.hint = best ? fmt::format("did you mean '{}'?", *best)
-                : "`screen inspect DATA` lists the columns; Gamma[5][1][5] and Gamma_RY_TX_RY both work";
+  d.hint =
+      best ? fmt::format("did you mean '{}'?", *best)
+           : "`screen inspect DATA` lists the columns; Gamma[5][1][5] and Gamma_RY_TX_RY both work";
   if (best) d.candidates = {*best};
   return d;
 }
@@ -313,7 +330,8 @@ struct SplitPair {
 
 std::optional<SplitPair> split_scatter(const std::string& text) {
   const auto comma = text.find(',');
-  if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos) return std::nullopt;
+  if (comma == std::string::npos || text.find(',', comma + 1) != std::string::npos)
+    return std::nullopt;
   auto trimmed = [&](std::size_t b, std::size_t e, std::string& out, std::size_t& at) {
     while (b < e && std::isspace(static_cast<unsigned char>(text[b]))) ++b;
     while (e > b && std::isspace(static_cast<unsigned char>(text[e - 1]))) --e;
@@ -321,7 +339,8 @@ std::optional<SplitPair> split_scatter(const std::string& text) {
     return !out.empty();
   };
   SplitPair p;
-  if (!trimmed(0, comma, p.x, p.x_at) || !trimmed(comma + 1, text.size(), p.y, p.y_at)) return std::nullopt;
+  if (!trimmed(0, comma, p.x, p.x_at) || !trimmed(comma + 1, text.size(), p.y, p.y_at))
+    return std::nullopt;
   return p;
 }
 
@@ -341,7 +360,8 @@ ScatterPair parse_scatter(const std::string& text) {
   return {p->x, p->y};
 }
 
-std::vector<ScatterPair> resolve_scatter(const std::vector<std::string>& options, const screen::Dataset& data) {
+std::vector<ScatterPair> resolve_scatter(const std::vector<std::string>& options,
+                                         const io::Dataset& data) {
   constexpr std::string_view kOption = "--scatter ";
   std::vector<ScatterPair> out;
   Diagnostics problems;
@@ -374,7 +394,8 @@ ScatterPair default_scatter(const expr::RuleSet& rules) {
   std::vector<std::string> names;
   auto add_from = [&](const expr::BoundExpr& e) {
     for (auto& n : columns_of(rules, e)) {
-      if (n != rules.metric && std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);
+      if (n != rules.metric && std::find(names.begin(), names.end(), n) == names.end())
+        names.push_back(n);
     }
   };
   for (const auto& q : rules.requirements) {
@@ -387,7 +408,7 @@ ScatterPair default_scatter(const expr::RuleSet& rules) {
 }
 
 std::string render_html(const screen::ScreenRun& run, const std::vector<const expr::RuleSet*>& sets,
-                        const screen::Dataset& data, const ReportOptions& options) {
+                        const io::Dataset& data, const ReportOptions& options) {
   std::vector<ScatterPair> wanted;
   for (const auto& p : options.scatter) {
     const ScatterPair r{resolve_column(p.x, data), resolve_column(p.y, data)};
@@ -417,7 +438,7 @@ std::string render_html(const screen::ScreenRun& run, const std::vector<const ex
   std::map<std::string, std::vector<double>> col;
   for (const auto& c : names) col[c].reserve(n);
   for (std::size_t b = 0; b < data.num_batches(); ++b) {
-    const screen::DoubleBatch batch = data.read(b, names);
+    const io::DoubleBatch batch = data.read(b, names);
     for (std::size_t c = 0; c < names.size(); ++c) {
       auto& dst = col[names[c]];
       const auto& v = batch.values[c];
@@ -434,14 +455,18 @@ std::string render_html(const screen::ScreenRun& run, const std::vector<const ex
     if (std::isfinite(v)) lo = std::min(lo, v), hi = std::max(hi, v);
   }
   for (const auto& rs : run.report.rule_sets) {
-    if (std::isfinite(run.report.limit)) lo = std::min(lo, run.report.limit), hi = std::max(hi, run.report.limit);
-    if (rs.switchover.defined) lo = std::min(lo, rs.switchover.at.threshold), hi = std::max(hi, rs.switchover.at.threshold);
+    if (std::isfinite(run.report.limit))
+      lo = std::min(lo, run.report.limit), hi = std::max(hi, run.report.limit);
+    if (rs.switchover.defined)
+      lo = std::min(lo, rs.switchover.at.threshold), hi = std::max(hi, rs.switchover.at.threshold);
   }
   if (!std::isfinite(lo)) lo = 0.0, hi = 1.0;
   const double step = nice_step(hi - lo, options.target_bins);
   const double start = std::floor(lo / step) * step;
   const int nbins = std::max(1, static_cast<int>(std::floor((hi - start) / step)) + 1);
-  auto bin_of = [&](double v) { return std::clamp(static_cast<int>(std::floor((v - start) / step)), 0, nbins - 1); };
+  auto bin_of = [&](double v) {
+    return std::clamp(static_cast<int>(std::floor((v - start) / step)), 0, nbins - 1);
+  };
   std::vector<std::int64_t> all(static_cast<std::size_t>(nbins), 0);
   for (double v : m) {
     if (std::isfinite(v)) ++all[static_cast<std::size_t>(bin_of(v))];
@@ -460,7 +485,8 @@ std::string render_html(const screen::ScreenRun& run, const std::vector<const ex
     const expr::RuleSet& rules = *sets[si];
     const screen::RuleSetRows& rows = run.rows[si];
     const screen::RuleSetReport& rep = run.report.rule_sets[si];
-    std::vector<std::int64_t> inc(static_cast<std::size_t>(nbins), 0), exc(static_cast<std::size_t>(nbins), 0);
+    std::vector<std::int64_t> inc(static_cast<std::size_t>(nbins), 0),
+        exc(static_cast<std::size_t>(nbins), 0);
     for (std::size_t i = 0; i < n; ++i) {
       if (!(rows.flags[i] & screen::kValid)) continue;
       auto& h = (rows.flags[i] & screen::kIncluded) ? inc : exc;
@@ -502,14 +528,19 @@ std::string render_html(const screen::ScreenRun& run, const std::vector<const ex
       for (std::size_t k = 0; k < valid_rows.size(); ++k) {
         double v = std::numeric_limits<double>::infinity();
         for (std::size_t q = 0; q < margins.size(); ++q) v = std::min(v, margins[q][k] / scale[q]);
-        key[valid_rows[k]] = std::isfinite(v) ? std::abs(v) : std::numeric_limits<double>::infinity();
+        key[valid_rows[k]] =
+            std::isfinite(v) ? std::abs(v) : std::numeric_limits<double>::infinity();
       }
       std::vector<std::size_t> by_key = valid_rows;
       const std::size_t band_n = by_key.size() / 10;
-      std::nth_element(by_key.begin(), by_key.begin() + static_cast<std::ptrdiff_t>(band_n), by_key.end(),
-                       [&](std::size_t a, std::size_t b) { return key[a] < key[b] || (key[a] == key[b] && a < b); });
-      std::vector<std::size_t> band(by_key.begin(), by_key.begin() + static_cast<std::ptrdiff_t>(band_n));
-      std::vector<std::size_t> rest(by_key.begin() + static_cast<std::ptrdiff_t>(band_n), by_key.end());
+      std::nth_element(by_key.begin(), by_key.begin() + static_cast<std::ptrdiff_t>(band_n),
+                       by_key.end(), [&](std::size_t a, std::size_t b) {
+                         return key[a] < key[b] || (key[a] == key[b] && a < b);
+                       });
+      std::vector<std::size_t> band(by_key.begin(),
+                                    by_key.begin() + static_cast<std::ptrdiff_t>(band_n));
+      std::vector<std::size_t> rest(by_key.begin() + static_cast<std::ptrdiff_t>(band_n),
+                                    by_key.end());
       band_size = band.size(), rest_size = rest.size();
       const auto b = take(std::move(band), budget / 2);
       const auto r = take(std::move(rest), budget - b.size());
@@ -518,9 +549,9 @@ std::string render_html(const screen::ScreenRun& run, const std::vector<const ex
       sample.insert(sample.end(), r.begin(), r.end());
       std::sort(sample.begin(), sample.end());
     }
-    js["sample"] = {{"valid", valid_rows.size()},  {"shown", sample.size()},
-                    {"band_size", band_size},      {"band_taken", band_taken},
-                    {"rest_size", rest_size},      {"rest_taken", rest_taken}};
+    js["sample"] = {{"valid", valid_rows.size()}, {"shown", sample.size()},
+                    {"band_size", band_size},     {"band_taken", band_taken},
+                    {"rest_size", rest_size},     {"rest_taken", rest_taken}};
     json scat = json::array();
     for (const auto& p : planes[si]) {
       std::vector<double> xs, ys, vs;
@@ -534,7 +565,8 @@ std::string render_html(const screen::ScreenRun& run, const std::vector<const ex
         ys.push_back(cy[i]);
         vs.push_back(rows.metric[i]);
         is.push_back((rows.flags[i] & screen::kIncluded) ? 1 : 0);
-        x0 = std::min(x0, cx[i]), x1 = std::max(x1, cx[i]), y0 = std::min(y0, cy[i]), y1 = std::max(y1, cy[i]);
+        x0 = std::min(x0, cx[i]), x1 = std::max(x1, cx[i]), y0 = std::min(y0, cy[i]),
+        y1 = std::max(y1, cy[i]);
       }
       json bounds = json::array();
       if (std::isfinite(x0) && x1 > x0 && y1 > y0) {
@@ -560,9 +592,12 @@ std::string render_html(const screen::ScreenRun& run, const std::vector<const ex
 
   if (!options.ranking.empty()) {
     json bars = json::array();
-    for (const auto& b : options.ranking) bars.push_back({{"label", b.label}, {"kind", b.kind}, {"rpi", num(b.rpi)}});
-    model["ranking"] = {{"title", options.ranking_title}, {"subtitle", options.ranking_subtitle},
-                        {"axis", options.ranking_axis}, {"bars", std::move(bars)}};
+    for (const auto& b : options.ranking)
+      bars.push_back({{"label", b.label}, {"kind", b.kind}, {"rpi", num(b.rpi)}});
+    model["ranking"] = {{"title", options.ranking_title},
+                        {"subtitle", options.ranking_subtitle},
+                        {"axis", options.ranking_axis},
+                        {"bars", std::move(bars)}};
   }
 
   PageInput page;

@@ -19,9 +19,9 @@
 #include <string>
 #include <vector>
 
-#include "engine/expr/bound.hpp"
-#include "engine/screen/dataset.hpp"
 #include "engine/discover/suggest.hpp"
+#include "engine/expr/bound.hpp"
+#include "engine/io/dataset.hpp"
 #include "engine/screen/screening.hpp"
 
 namespace mountscreen::report {
@@ -40,7 +40,8 @@ ScatterPair parse_scatter(const std::string& text);
 // Throws InputError with every problem, positioned in the command line (line k = the
 // k-th --scatter): bad-scatter, or report-unknown-column with the closest column as
 // "did you mean".
-std::vector<ScatterPair> resolve_scatter(const std::vector<std::string>& options, const screen::Dataset& data);
+std::vector<ScatterPair> resolve_scatter(const std::vector<std::string>& options,
+                                         const io::Dataset& data);
 
 struct ReportOptions {
   // Planes to plot for every rule set; empty: per rule set, the two columns its first
@@ -49,7 +50,7 @@ struct ReportOptions {
   // requirements, else against the metric.
   std::vector<ScatterPair> scatter;
   std::string program_version;
-  std::string generated_at;  // shown in the header; empty: now (UTC)
+  std::string generated_at;        // shown in the header; empty: now (UTC)
   std::size_t max_points = 20000;  // per scatterplot
   int target_bins = 60;            // histogram bins (rounded to a "nice" width)
   // Discovery (`screen suggest --report`): a ranking bar chart and a section of HTML
@@ -72,14 +73,14 @@ ScatterPair default_scatter(const expr::RuleSet& rules);
 // InputError (report-unknown-column) for a `scatter` column the dataset lacks (the CLI
 // has checked them with resolve_scatter before screening).
 std::string render_html(const screen::ScreenRun& run, const std::vector<const expr::RuleSet*>& sets,
-                        const screen::Dataset& data, const ReportOptions& options);
+                        const io::Dataset& data, const ReportOptions& options);
 
 // The report of `screen suggest --report OUT.html`: the ranking of the candidates (the
 // reference, the lines, the best single limits) as a bar chart, the winner's figures on
 // each part, then the page of `screen compare REF.req suggested.req DATA` (Table 2, the
 // winner's histogram beside the reference's, the winner's scatterplot with its line).
 // Reads the dataset once more (the rule sets are evaluated again, keeping every row).
-std::string render_discovery_html(const discover::SuggestResult& result, const screen::Dataset& data,
+std::string render_discovery_html(const discover::SuggestResult& result, const io::Dataset& data,
                                   ReportOptions options);
 
 }  // namespace mountscreen::report

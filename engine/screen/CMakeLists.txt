@@ -1,6 +1,6 @@
-add_library(mountscreen_screen dataset.cpp evaluation.cpp metric_bins.cpp metrics.cpp scan_pipeline.cpp
+add_library(mountscreen_screen request.cpp evaluation.cpp metric_bins.cpp metrics.cpp scan_pipeline.cpp
   screening.cpp tune.cpp)
 target_include_directories(mountscreen_screen PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(mountscreen_screen
-  PUBLIC mountscreen_exec mountscreen_expr mountscreen_io
-  PRIVATE mountscreen_grammar nlohmann_json::nlohmann_json mountscreen_fmt mountscreen_options)
+  PUBLIC mountscreen_exec mountscreen_expr mountscreen_io mountscreen_grammar
+  PRIVATE nlohmann_json::nlohmann_json mountscreen_fmt mountscreen_options)

@@ -5,7 +5,7 @@
 namespace mountscreen::screen {
 
 std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_sets,
-                                  const Dataset& data, const EvaluateOptions& options) {
+                                  const io::Dataset& data, const EvaluateOptions& options) {
   return ScanPipeline(rule_sets, data, options).run();
 }
 

@@ -16,7 +16,7 @@
 
 #include "engine/exec/executor.hpp"
 #include "engine/expr/bound.hpp"
-#include "engine/screen/dataset.hpp"
+#include "engine/io/dataset.hpp"
 #include "engine/screen/metric_bins.hpp"
 
 namespace mountscreen::screen {
@@ -99,6 +99,6 @@ struct EvaluateOptions {
 };
 
 std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_sets,
-                                  const Dataset& data, const EvaluateOptions& options = {});
+                                  const io::Dataset& data, const EvaluateOptions& options = {});
 
 }  // namespace mountscreen::screen

@@ -26,7 +26,7 @@ void collect_slots(const expr::BoundExpr& e, std::vector<std::uint8_t>& used) {
 
 // The metric's bin scale from the values of one batch, when the file's statistics give
 // none (values beyond that range share the edge bins: still exact).
-BinScale metric_scale(const BatchView& view, std::size_t column) {
+BinScale metric_scale(const io::BatchView& view, std::size_t column) {
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   if (const double* v = view.values[column]) {
     for (std::size_t i = 0; i < view.rows; ++i) {
@@ -91,8 +91,8 @@ void count_failures(const expr::BatchOutput& res, std::size_t n, std::vector<std
 
 }  // namespace
 
-ScanPipeline::ScanPipeline(const std::vector<const expr::RuleSet*>& rule_sets, const Dataset& data,
-                           EvaluateOptions options)
+ScanPipeline::ScanPipeline(const std::vector<const expr::RuleSet*>& rule_sets,
+                           const io::Dataset& data, EvaluateOptions options)
     : rule_sets_(rule_sets), data_(data), options_(std::move(options)) {
   if (!options_.keep_rows &&
       (!options_.metric_bins || !options_.gather || options_.per_row_detail)) {
@@ -100,8 +100,8 @@ ScanPipeline::ScanPipeline(const std::vector<const expr::RuleSet*>& rule_sets, c
         "evaluate: without kept rows, metric bins and a gather chooser are needed, and no "
         "per-row detail");
   }
-  threads_ = static_cast<std::size_t>(options_.executor != nullptr ? options_.executor->threads()
-                                                                   : 1);
+  threads_ =
+      static_cast<std::size_t>(options_.executor != nullptr ? options_.executor->threads() : 1);
 }
 
 ScanPipeline::~ScanPipeline() = default;
@@ -193,7 +193,13 @@ void ScanPipeline::plan_statistics() {
     for (std::size_t r = 0; r < rule_sets_.size(); ++r) {
       const std::vector<std::size_t>& columns = plan_.column_of_slot[r];
       std::vector<std::optional<expr::ValueRange>> slot_ranges;
-      for (const std::size_t c : columns) slot_ranges.push_back(ranges[c]);
+      for (const std::size_t c : columns) {
+        if (ranges[c]) {
+          slot_ranges.push_back(expr::ValueRange{ranges[c]->lo, ranges[c]->hi, false});
+        } else {
+          slot_ranges.emplace_back();
+        }
+      }
       const auto& reqs = rule_sets_[r]->requirements;
       std::vector<expr::Truth> d(reqs.size(), expr::Truth::unknown);
       bool any = false;
@@ -432,7 +438,7 @@ void ScanPipeline::batch_evaluated(std::size_t buffer) {
 
 void ScanPipeline::evaluate_piece(Worker& w, const Piece& piece) {
   const Buffer& buffer = s_.buffers[piece.buffer];
-  const BatchView& view = buffer.view;
+  const io::BatchView& view = buffer.view;
   const std::size_t batch = buffer.batch;
   for (std::size_t r = 0; r < rule_sets_.size(); ++r) {
     const std::size_t step = w.programs[r].max_batch();
@@ -456,8 +462,8 @@ void ScanPipeline::evaluate_piece(Worker& w, const Piece& piece) {
 }
 
 // Rule set r's program over rows [start, start + rows) of a batch; into w.result.
-void ScanPipeline::run_program(Worker& w, std::size_t r, std::size_t batch, const BatchView& view,
-                               std::size_t start, std::size_t rows) {
+void ScanPipeline::run_program(Worker& w, std::size_t r, std::size_t batch,
+                               const io::BatchView& view, std::size_t start, std::size_t rows) {
   expr::BatchInput& in = w.input;
   in.rows = rows;
   in.columns.clear();
@@ -483,7 +489,7 @@ ScanPipeline::RowSink ScanPipeline::sink_for(Worker& w, std::size_t r, std::size
 
 // Per row: the first requirement it fails (-1: none, or invalid) and its id.
 void ScanPipeline::record_detail(const expr::BatchOutput& res, std::size_t r, std::size_t batch,
-                                 const BatchView& view, std::size_t start, std::size_t rows) {
+                                 const io::BatchView& view, std::size_t start, std::size_t rows) {
   const std::size_t base = plan_.batch_offset[batch];
   const double* ids =
       plan_.id_column >= 0 ? view.values[static_cast<std::size_t>(plan_.id_column)] : nullptr;
@@ -529,7 +535,7 @@ void ScanPipeline::choose_gather(Worker& w) {
   if (ranges.size() != rule_sets_.size()) {
     throw std::logic_error("evaluate: the gather chooser must give every rule set its ranges");
   }
-  const BatchView& view = s_.buffers[s_.first_buffer].view;
+  const io::BatchView& view = s_.buffers[s_.first_buffer].view;
   const std::size_t first_rows = plan_.batch_offset[1];
   for (std::size_t r = 0; r < rule_sets_.size(); ++r) {
     chosen_[r] = bins_reached(w.bins[r].scale(), ranges[r]);
@@ -542,10 +548,9 @@ void ScanPipeline::choose_gather(Worker& w) {
     // scan will gather (a quarter more): their vectors then grow rarely, if ever, and
     // growing copies into fresh memory.
     if (first_rows == 0) continue;
-    const double share = static_cast<double>(w.gathered[r].values.size()) /
-                         static_cast<double>(first_rows) *
-                         static_cast<double>(n_rows_ - first_rows) /
-                         static_cast<double>(workers_.size());
+    const double share =
+        static_cast<double>(w.gathered[r].values.size()) / static_cast<double>(first_rows) *
+        static_cast<double>(n_rows_ - first_rows) / static_cast<double>(workers_.size());
     const auto room = static_cast<std::size_t>(1.25 * share);
     for (Worker& other : workers_) {
       GatheredRows& g = other.gathered[r];

@@ -44,7 +44,7 @@ class ScanPipeline {
  public:
   // std::logic_error for options that cannot work (see EvaluateOptions::keep_rows).
   // The rule sets and `data` are not owned and must outlive the pipeline.
-  ScanPipeline(const std::vector<const expr::RuleSet*>& rule_sets, const Dataset& data,
+  ScanPipeline(const std::vector<const expr::RuleSet*>& rule_sets, const io::Dataset& data,
                EvaluateOptions options);
   ScanPipeline(const ScanPipeline&) = delete;
   ScanPipeline& operator=(const ScanPipeline&) = delete;
@@ -56,11 +56,11 @@ class ScanPipeline {
  private:
   // Stage 1: what is read. A slot is one of a rule set's columns (expr::BoundExpr::slot).
   struct Plan {
-    std::vector<std::string> names;              // the columns read, each once
-    int id_column = -1;                          // index in `names` (per-row detail only)
+    std::vector<std::string> names;                        // the columns read, each once
+    int id_column = -1;                                    // index in `names` (per-row detail only)
     std::vector<std::vector<std::size_t>> column_of_slot;  // per rule set, per slot
-    std::vector<std::size_t> metric_column;      // per rule set
-    std::vector<std::size_t> batch_offset;       // per batch, + 1: its first row
+    std::vector<std::size_t> metric_column;                // per rule set
+    std::vector<std::size_t> batch_offset;                 // per batch, + 1: its first row
     // Per batch, per rule set: what the statistics decide per requirement (empty: nothing).
     std::vector<std::vector<std::vector<expr::Truth>>> decided;
     std::vector<std::vector<std::uint8_t>> skip;  // per batch, per column: left unread
@@ -72,7 +72,7 @@ class ScanPipeline {
   };
   // One batch's decoded columns, and how far its reading and evaluation are.
   struct Buffer {
-    BatchView view;
+    io::BatchView view;
     std::size_t batch = 0;
     std::size_t chunks_left = 0;  // chunks not yet decoded
     std::size_t pieces_left = 0;  // pieces not yet evaluated
@@ -89,12 +89,12 @@ class ScanPipeline {
     std::vector<expr::Program> programs;
     expr::BatchInput input;
     expr::BatchOutput result;
-    std::vector<FailureCounts> failures;   // per rule set
-    std::vector<std::uint16_t> n_failed;   // per row of a program batch
-    std::vector<MetricBinCounter> bins;    // per rule set, when asked
-    std::size_t rows_binned = 0;           // since the bins were last flushed
-    RowVector<std::uint8_t> flags;         // without kept rows: one program batch's flags
-    std::vector<GatheredRows> gathered;    // per rule set, without kept rows
+    std::vector<FailureCounts> failures;  // per rule set
+    std::vector<std::uint16_t> n_failed;  // per row of a program batch
+    std::vector<MetricBinCounter> bins;   // per rule set, when asked
+    std::size_t rows_binned = 0;          // since the bins were last flushed
+    RowVector<std::uint8_t> flags;        // without kept rows: one program batch's flags
+    std::vector<GatheredRows> gathered;   // per rule set, without kept rows
   };
   // Where one program batch's per-row outputs go.
   struct RowSink {
@@ -113,11 +113,11 @@ class ScanPipeline {
     std::size_t next_ready = 0;
     std::vector<std::size_t> waiting;  // decoded buffers waiting for the bin scale or the choice
     bool scale_known = false;
-    bool gather_pending = false;  // the chooser has not seen the first batch yet
-    bool choose_now = false;      // the first batch is evaluated: choose
-    std::size_t first_buffer = 0; // the first batch's, kept until the choice is made
+    bool gather_pending = false;   // the chooser has not seen the first batch yet
+    bool choose_now = false;       // the first batch is evaluated: choose
+    std::size_t first_buffer = 0;  // the first batch's, kept until the choice is made
     std::size_t batches_done = 0;
-    bool stop = false;  // an error: hand out nothing more
+    bool stop = false;                             // an error: hand out nothing more
     std::vector<std::exception_ptr> chunk_errors;  // per chunk
     std::exception_ptr other_error;
   };
@@ -143,11 +143,11 @@ class ScanPipeline {
 
   // Without the lock.
   void evaluate_piece(Worker& w, const Piece& piece);
-  void run_program(Worker& w, std::size_t r, std::size_t batch, const BatchView& view,
+  void run_program(Worker& w, std::size_t r, std::size_t batch, const io::BatchView& view,
                    std::size_t start, std::size_t rows);
   RowSink sink_for(Worker& w, std::size_t r, std::size_t batch, std::size_t start);
   void record_detail(const expr::BatchOutput& res, std::size_t r, std::size_t batch,
-                     const BatchView& view, std::size_t start, std::size_t rows);
+                     const io::BatchView& view, std::size_t start, std::size_t rows);
   void bin_rows(Worker& w, std::size_t r, std::size_t batch, const double* metric,
                 const RowSink& sink, std::size_t rows);
   void choose_gather(Worker& w);
@@ -155,12 +155,12 @@ class ScanPipeline {
   std::vector<RuleSetRows> reduce();
 
   const std::vector<const expr::RuleSet*> rule_sets_;
-  const Dataset& data_;
+  const io::Dataset& data_;
   const EvaluateOptions options_;
   std::size_t threads_ = 1;
   std::size_t n_rows_ = 0;
   Plan plan_;
-  std::vector<std::size_t> column_refs_;  // Dataset::resolve of plan_.names
+  std::vector<std::size_t> column_refs_;  // io::Dataset::resolve of plan_.names
   std::vector<RuleSetRows> out_;
   std::vector<Worker> workers_;
   std::mutex bins_mutex_;  // for the workers' overflow flushes into out_

@@ -1,23 +1,40 @@
 // The screening workflow shared by `screen`, `compare` and `tune`: load rule files
 // against a dataset, evaluate them in one pass, derive the limit threshold, and
-// collect the figures of docs/screening.md into reports (text or JSON).
+// collect the figures of docs/screening.md into a report (rendered by engine/report).
+// Most callers want screen::run (request.hpp), which does all of it from a Request.
 #pragma once
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "engine/expr/binder.hpp"
-#include "engine/screen/dataset.hpp"
+#include "engine/io/dataset.hpp"
 #include "engine/screen/evaluation.hpp"
 #include "engine/screen/metrics.hpp"
+#include "grammar/parser.hpp"
 
 namespace mountscreen::screen {
 
+// The dataset's columns as the binder sees them.
+std::vector<expr::ColumnInfo> rule_columns(const io::Dataset& data);
+
+// A rule file to load: read from `path`, or parsed from `text` when it is given (rule
+// text from a notebook), `path` then being the name diagnostics and reports show.
+struct RuleSource {
+  std::string path;
+  std::optional<std::string> text;
+  std::map<std::string, double> overrides;  // param values over the file's (--set NAME=VALUE)
+};
+
 // Parses and binds a rule file against the dataset's columns. Throws InputError with
 // every diagnostic (syntax and binding) and the file's text for rendering.
-expr::RuleSet load_rules(const std::string& path, const Dataset& data,
+expr::RuleSet load_rules(const RuleSource& source, const io::Dataset& data);
+expr::RuleSet load_rules(const std::string& path, const io::Dataset& data,
                          const expr::BindOptions& options = {});
+// The rule file's text parsed (syntax diagnostics in the result, nothing thrown).
+grammar::ParseResult parse_rules(const RuleSource& source);
 
 // How the limit threshold is chosen.
 struct LimitSpec {
@@ -67,32 +84,17 @@ struct ScreenOptions {
   // Every row's metric and flags in ScreenRun::rows (for --report, --explain). Without
   // them the report is the same; the scan keeps only the rows near the thresholds.
   bool keep_rows = true;
-  exec::Executor* executor = nullptr;  // runs the scan and the thresholds (not owned; null: the caller's thread)
+  exec::Executor* executor =
+      nullptr;  // runs the scan and the thresholds (not owned; null: the caller's thread)
 };
 
 // Evaluates `sets` (and the limit's reference) over `data`. The default limit is the
 // percentile of the metric over the setups the first rule set includes.
-ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const Dataset& data,
+ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const io::Dataset& data,
                      const LimitSpec& limit, const ScreenOptions& options = {});
 
 // The limit threshold from the evaluated rows (exposed for tune).
 double limit_threshold(const LimitSpec& limit, const RuleSetRows* reference_rows,
                        const RuleSetRows& own_rows, std::string* source);
-
-std::string render_text(const ScreenReport& r);
-std::string render_json(const ScreenReport& r);
-// The paper's Table 2: one column per rule set.
-std::string render_compare_text(const ScreenReport& r);
-
-// Writes one row per setup of `run` (evaluated with ScreenOptions::per_row_detail):
-// `id`, the metric's value (a column named like the metric; NULL when NaN or NULL),
-// `acceptable_at_limit` (metric <= the limit; NULL when either is undefined), then
-// per rule set: `valid`, `included`, `acceptable_at_switch_over` (metric <= its
-// switch-over threshold; NULL when undefined), `first_failing` (NULL if none) and
-// `margin_<label>` per requirement (NULL when it cannot be judged). With several rule
-// sets (compare) each group's names start with the rule file's name without .req and
-// a dot (`new.included`). CSV when the path ends in .csv, else Parquet.
-void write_explain(const std::string& path, const std::vector<const expr::RuleSet*>& sets,
-                   const ScreenRun& run, const Dataset& data);
 
 }  // namespace mountscreen::screen

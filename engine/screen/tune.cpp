@@ -7,12 +7,11 @@
 #include <cstdio>
 #include <fstream>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <set>
 
 #include "engine/diag/suggest.hpp"
-#include "engine/io/atomic_file.hpp"
 #include "engine/expr/reference.hpp"
+#include "engine/io/atomic_file.hpp"
 #include "grammar/parser.hpp"
 
 namespace mountscreen::screen {
@@ -33,15 +32,16 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 [[noreturn]] void impossible(const TuneGoal& goal, const std::string& why) {
   fail("tune-impossible-goal",
-       fmt::format("{}: no value of the param includes {} setups", goal.asked.empty() ? "the goal" : goal.asked,
-                   goal.included),
+       fmt::format("{}: no value of the param includes {} setups",
+                   goal.asked.empty() ? "the goal" : goal.asked, goal.included),
        why);
 }
 
-expr::RuleSet bind_at(const grammar::RuleFile& file, const Dataset& data, const std::map<std::string, double>& ov) {
+expr::RuleSet bind_at(const grammar::RuleFile& file, const io::Dataset& data,
+                      const std::map<std::string, double>& ov) {
   expr::BindOptions bo;
   bo.overrides = ov;
-  expr::BindResult b = expr::bind(file, data.columns(), bo);
+  expr::BindResult b = expr::bind(file, rule_columns(data), bo);
   if (!b.rules) throw InputError(std::move(b.diagnostics), file.text);
   return std::move(*b.rules);
 }
@@ -49,8 +49,8 @@ expr::RuleSet bind_at(const grammar::RuleFile& file, const Dataset& data, const 
 // Structural affinity of an expression in the param q.
 struct Affine {
   bool has_q = false;
-  bool ok = true;         // affine in q with a constant coefficient
-  bool constant = true;   // no column and no q
+  bool ok = true;        // affine in q with a constant coefficient
+  bool constant = true;  // no column and no q
 };
 
 class AffineCheck {
@@ -127,7 +127,9 @@ int additive_requirement(const grammar::RuleFile& f, const std::string& q) {
     if (a.has_q) {
       if (found >= 0) return -1;
       const Expr& e = s.expr;
-      if (e.kind != ExprKind::compare || e.children.size() != 2 || e.ops[0] == "==" || e.ops[0] == "!=") return -1;
+      if (e.kind != ExprKind::compare || e.children.size() != 2 || e.ops[0] == "==" ||
+          e.ops[0] == "!=")
+        return -1;
       const Affine l = check.of(e.children[0]), r = check.of(e.children[1]);
       if (!l.ok || !r.ok) return -1;
       found = index;
@@ -148,7 +150,8 @@ struct Verified {
   double rpi = 0.0;
 };
 
-Verified verify(const TuneSpec& spec, const grammar::RuleFile& f, const Dataset& data, std::map<std::string, double> ov, double limit) {
+Verified verify(const TuneSpec& spec, const grammar::RuleFile& f, const io::Dataset& data,
+                std::map<std::string, double> ov, double limit) {
   const expr::RuleSet rs = bind_at(f, data, ov);
   const auto rows = evaluate({&rs}, data, scan_options(spec));
   return {count(rows[0]).included, at_threshold(rows[0], limit).rpi};
@@ -161,7 +164,7 @@ struct Solved {
 };
 
 // Exact sweep: s = sign(a) q, every eligible row is included iff b_r <= s.
-Solved solve_exact(const TuneSpec& spec, const grammar::RuleFile& f, const Dataset& data,
+Solved solve_exact(const TuneSpec& spec, const grammar::RuleFile& f, const io::Dataset& data,
                    std::map<std::string, double> ov, int req, double limit) {
   ov[spec.param] = 0.0;
   const expr::RuleSet r0 = bind_at(f, data, ov);
@@ -175,7 +178,7 @@ Solved solve_exact(const TuneSpec& spec, const grammar::RuleFile& f, const Datas
   std::vector<double> m0, m1;
   std::vector<double> row(r0.columns.size());
   for (std::size_t b = 0; b < data.num_batches(); ++b) {
-    const DoubleBatch batch = data.read(b, r0.columns);
+    const io::DoubleBatch batch = data.read(b, r0.columns);
     for (std::size_t i = 0; i < batch.rows; ++i) {
       for (std::size_t s = 0; s < row.size(); ++s) row[s] = batch.values[s][i];
       m0.push_back(expr::margin(r0.requirements[static_cast<std::size_t>(req)].condition, row));
@@ -189,7 +192,8 @@ Solved solve_exact(const TuneSpec& spec, const grammar::RuleFile& f, const Datas
       break;
     }
   }
-  if (!(std::isfinite(a) && a != 0.0)) fail("tune-no-effect", fmt::format("param '{}' does not change any row's margin", spec.param));
+  if (!(std::isfinite(a) && a != 0.0))
+    fail("tune-no-effect", fmt::format("param '{}' does not change any row's margin", spec.param));
   const double sign = a > 0 ? 1.0 : -1.0;
 
   std::vector<std::pair<double, double>> eligible;  // (b, metric)
@@ -214,14 +218,19 @@ Solved solve_exact(const TuneSpec& spec, const grammar::RuleFile& f, const Datas
   auto pick = [&](std::size_t k) {
     double lo = std::max(bp(k), slo), hi = std::min(bp(k + 1), shi);
     double s;
-    if (std::isfinite(lo) && std::isfinite(hi)) s = 0.5 * (lo + hi);
-    else if (std::isfinite(lo)) s = lo + std::max(1.0, std::abs(lo));
-    else if (std::isfinite(hi)) s = hi - std::max(1.0, std::abs(hi));
-    else s = 0.0;
+    if (std::isfinite(lo) && std::isfinite(hi))
+      s = 0.5 * (lo + hi);
+    else if (std::isfinite(lo))
+      s = lo + std::max(1.0, std::abs(lo));
+    else if (std::isfinite(hi))
+      s = hi - std::max(1.0, std::abs(hi));
+    else
+      s = 0.0;
     return std::tuple{s, lo, hi};
   };
   auto usable = [&](std::size_t k) {
-    return std::max(bp(k), slo) < std::min(bp(k + 1), shi) || (k == E && bp(k) <= shi && slo <= shi);
+    return std::max(bp(k), slo) < std::min(bp(k + 1), shi) ||
+           (k == E && bp(k) <= shi && slo <= shi);
   };
 
   Solved out;
@@ -254,8 +263,10 @@ Solved solve_exact(const TuneSpec& spec, const grammar::RuleFile& f, const Datas
     double best = kInf;
     for (std::size_t k = 0; k <= E; ++k) {
       if (k > 0) {
-        if (eligible[k - 1].second > limit) ++at_i;
-        else --bt_e;
+        if (eligible[k - 1].second > limit)
+          ++at_i;
+        else
+          --bt_e;
       }
       if (!usable(k)) continue;
       const double rpi = bt > 0 ? static_cast<double>(at_i + bt_e) / static_cast<double>(bt) : kInf;
@@ -282,7 +293,7 @@ Solved solve_exact(const TuneSpec& spec, const grammar::RuleFile& f, const Datas
 }
 
 // Bisection on the included count, or a grid scan of the RPI, each step a full evaluation.
-Solved solve_search(const TuneSpec& spec, const grammar::RuleFile& f, const Dataset& data,
+Solved solve_search(const TuneSpec& spec, const grammar::RuleFile& f, const io::Dataset& data,
                     std::map<std::string, double> ov, double q0, double limit) {
   auto at = [&](double q) {
     ov[spec.param] = q;
@@ -290,7 +301,10 @@ Solved solve_search(const TuneSpec& spec, const grammar::RuleFile& f, const Data
   };
   Solved out;
   if (spec.goal.kind == TuneGoal::Kind::min_rpi) {
-    if (!spec.range) fail("tune-needs-range", fmt::format("param '{}' is not an additive offset: give --range LO:HI to scan", spec.param));
+    if (!spec.range)
+      fail("tune-needs-range",
+           fmt::format("param '{}' is not an additive offset: give --range LO:HI to scan",
+                       spec.param));
     double lo = spec.range->first, hi = spec.range->second, best_q = lo, best = kInf;
     for (int pass = 0; pass < 2; ++pass) {
       constexpr int kSteps = 100;
@@ -354,17 +368,33 @@ Solved solve_search(const TuneSpec& spec, const grammar::RuleFile& f, const Data
 
 }  // namespace
 
-TuneResult tune(const TuneSpec& spec, const Dataset& data) {
-  grammar::ParseResult parsed = grammar::parse_rule_file(spec.rules_path);
+TuneResult tune(const TuneSpec& request, const io::Dataset& data) {
+  TuneSpec spec = request;
+  const std::map<std::string, double>& overrides = spec.rules.overrides;
+  grammar::ParseResult parsed = parse_rules(spec.rules);
   if (!parsed.ok()) {
     // The binding errors of the lines that parsed are reported with the syntax errors.
     expr::BindOptions bo;
-    bo.overrides = spec.overrides;
-    expr::BindResult bound = expr::bind(parsed, data.columns(), bo);
+    bo.overrides = overrides;
+    expr::BindResult bound = expr::bind(parsed, rule_columns(data), bo);
     throw InputError(std::move(bound.diagnostics), parsed.file.text);
   }
   const grammar::RuleFile& f = parsed.file;
-  const expr::RuleSet base = bind_at(f, data, spec.overrides);
+  const expr::RuleSet base = bind_at(f, data, overrides);
+  std::optional<expr::RuleSet> limit_from;
+  if (spec.limit_from) limit_from = load_rules(*spec.limit_from, data);
+  if (spec.goal.match) {
+    const expr::RuleSet ref = load_rules(*spec.goal.match, data);
+    EvaluateOptions eo;
+    eo.executor = spec.executor;
+    spec.goal.included = count(evaluate({&ref}, data, eo)[0]).included;
+    spec.goal.asked =
+        fmt::format("{} {} (which includes {})", spec.goal.asked, ref.path, spec.goal.included);
+  }
+  LimitSpec limit_spec;
+  limit_spec.value = spec.limit;
+  limit_spec.reference = limit_from ? &*limit_from : nullptr;
+  limit_spec.percentile = spec.percentile;
   std::vector<std::string> names;
   double q0 = 0.0;
   bool found = false;
@@ -377,11 +407,12 @@ TuneResult tune(const TuneSpec& spec, const Dataset& data) {
   }
   if (!found) {
     auto m = closest_match(spec.param, names);
-    fail("unknown-param", fmt::format("{} has no param '{}'", spec.rules_path, spec.param),
-         m ? fmt::format("did you mean '{}'?", *m) : fmt::format("params: {}", fmt::join(names, ", ")));
+    fail("unknown-param", fmt::format("{} has no param '{}'", spec.rules.path, spec.param),
+         m ? fmt::format("did you mean '{}'?", *m)
+           : fmt::format("params: {}", fmt::join(names, ", ")));
   }
   if (spec.scan_param && std::find(names.begin(), names.end(), *spec.scan_param) == names.end()) {
-    fail("unknown-param", fmt::format("{} has no param '{}'", spec.rules_path, *spec.scan_param));
+    fail("unknown-param", fmt::format("{} has no param '{}'", spec.rules.path, *spec.scan_param));
   }
 
   // The limit threshold, held fixed while tuning: given, from a reference, or from
@@ -390,16 +421,18 @@ TuneResult tune(const TuneSpec& spec, const Dataset& data) {
   double limit;
   {
     std::vector<const expr::RuleSet*> sets = {&base};
-    if (spec.limit.reference) sets.push_back(spec.limit.reference);
+    if (limit_spec.reference) sets.push_back(limit_spec.reference);
     const auto rows = evaluate(sets, data, scan_options(spec));
-    limit = limit_threshold(spec.limit, spec.limit.reference ? &rows[1] : nullptr, rows[0], &source);
+    limit =
+        limit_threshold(limit_spec, limit_spec.reference ? &rows[1] : nullptr, rows[0], &source);
     if (spec.goal.kind == TuneGoal::Kind::included) {
       // Nothing included leaves the switch-over undefined, and no count above the valid
       // rows exists: say so rather than search.
       const std::int64_t valid = count(rows[0]).valid;
       if (spec.goal.included < 1 || spec.goal.included > valid) {
-        impossible(spec.goal, fmt::format("a count from 1 to {} (the valid setups of {}) can be asked for",
-                                          valid, data.path()));
+        impossible(spec.goal,
+                   fmt::format("a count from 1 to {} (the valid setups of {}) can be asked for",
+                               valid, data.path()));
       }
     }
   }
@@ -409,7 +442,8 @@ TuneResult tune(const TuneSpec& spec, const Dataset& data) {
   result.limit_source = source;
   const int req = additive_requirement(f, spec.param);
   auto solve_one = [&](std::map<std::string, double> ov) {
-    const Solved s = req >= 0 ? solve_exact(spec, f, data, ov, req, limit) : solve_search(spec, f, data, ov, q0, limit);
+    const Solved s = req >= 0 ? solve_exact(spec, f, data, ov, req, limit)
+                              : solve_search(spec, f, data, ov, q0, limit);
     result.method = s.method;
     ov[spec.param] = s.value;
     const Verified v = verify(spec, f, data, ov, limit);
@@ -420,19 +454,21 @@ TuneResult tune(const TuneSpec& spec, const Dataset& data) {
     p.included = v.included;
     p.rpi = v.rpi;
     p.limit = limit;
-    p.achieved = spec.goal.kind == TuneGoal::Kind::min_rpi || (s.achieved && v.included == spec.goal.included);
+    p.achieved = spec.goal.kind == TuneGoal::Kind::min_rpi ||
+                 (s.achieved && v.included == spec.goal.included);
     return p;
   };
 
   if (!spec.scan_param) {
-    result.best = solve_one(spec.overrides);
+    result.best = solve_one(overrides);
     return result;
   }
   bool have = false;
   for (int i = 0; i < std::max(1, spec.scan_steps); ++i) {
-    const double m = spec.scan_steps <= 1 ? spec.scan_lo
-                                          : spec.scan_lo + (spec.scan_hi - spec.scan_lo) * i / (spec.scan_steps - 1);
-    auto ov = spec.overrides;
+    const double m = spec.scan_steps <= 1
+                         ? spec.scan_lo
+                         : spec.scan_lo + (spec.scan_hi - spec.scan_lo) * i / (spec.scan_steps - 1);
+    auto ov = overrides;
     ov[*spec.scan_param] = m;
     TunePoint p = solve_one(ov);
     result.scan.push_back(p);
@@ -453,78 +489,13 @@ void write_params(const std::string& rules_path, const std::map<std::string, dou
   std::vector<std::pair<grammar::TextSpan, std::string>> edits;
   for (const auto& st : parsed.file.statements) {
     if (st.kind != grammar::StatementKind::param) continue;
-    if (auto it = values.find(st.name); it != values.end()) edits.emplace_back(st.expr.span, fmt::format("{}", it->second));
+    if (auto it = values.find(st.name); it != values.end())
+      edits.emplace_back(st.expr.span, fmt::format("{}", it->second));
   }
-  std::sort(edits.begin(), edits.end(), [](const auto& a, const auto& b) { return a.first.begin > b.first.begin; });
+  std::sort(edits.begin(), edits.end(),
+            [](const auto& a, const auto& b) { return a.first.begin > b.first.begin; });
   for (const auto& [span, value] : edits) text.replace(span.begin, span.end - span.begin, value);
   io::write_file_atomically(rules_path, text);
-}
-
-namespace {
-
-// The interval of equally good values, its ends with as many digits as it takes to
-// tell them apart (10 at least), so that a narrow interval never reads as [a, a).
-// A search that ends on one value (lo == hi) says so instead.
-std::string interval_text(const std::string& param, double lo, double hi) {
-  if (lo == hi) return fmt::format("{} = {:.10g} (a search result, not an interval)", param, lo);
-  auto end = [](double v, int digits) {
-    return std::isinf(v) ? std::string(v > 0 ? "inf" : "-inf") : fmt::format("{:.{}g}", v, digits);
-  };
-  int digits = 10;
-  while (digits < 17 && end(lo, digits) == end(hi, digits)) ++digits;
-  return fmt::format("{} in [{}, {}) gives the same result", param, end(lo, digits), end(hi, digits));
-}
-
-}  // namespace
-
-std::string render_text(const TuneResult& r) {
-  std::string out;
-  auto params = [](const TunePoint& p) {
-    std::string s;
-    for (const auto& [k, v] : p.params) s += fmt::format("{}{} = {}", s.empty() ? "" : ", ", k, v);
-    return s;
-  };
-  if (!r.scan.empty()) {
-    out += fmt::format("{:<40} {:>10} {:>10}\n", "params", "included", "RPI");
-    for (const auto& p : r.scan) {
-      out += fmt::format("{:<40} {:>10} {:>10.6g}{}\n", params(p), p.included, p.rpi, p.achieved ? "" : "  (goal not met)");
-    }
-    out += "\n";
-  }
-  out += fmt::format("best: {}\n", params(r.best));
-  out += "  " + interval_text(r.param, r.best.lo, r.best.hi) + fmt::format(" ({})\n", r.method);
-  out += fmt::format("  included {}   RPI at limit {:.6g} = {:.6g}{}\n", r.best.included, r.best.limit, r.best.rpi,
-                     r.best.achieved ? ""
-                                     : "   (the goal cannot be met exactly: setups tied on the "
-                                       "requirement flip together; this is the nearest count)");
-  return out;
-}
-
-std::string render_json(const TuneResult& r) {
-  auto point = [&r](const TunePoint& p) {
-    nlohmann::ordered_json j;
-    j["params"] = p.params;
-    j["interval"] = {std::isfinite(p.lo) ? nlohmann::ordered_json(p.lo) : nlohmann::ordered_json(nullptr),
-                     std::isfinite(p.hi) ? nlohmann::ordered_json(p.hi) : nlohmann::ordered_json(nullptr)};
-    j["included"] = p.included;
-    const auto rpi = std::isfinite(p.rpi) ? nlohmann::ordered_json(p.rpi) : nlohmann::ordered_json(nullptr);
-    // As `screen --format json` gives it: {value, RPI, source}.
-    j["limit"] = {{"value", std::isfinite(p.limit) ? nlohmann::ordered_json(p.limit) : nlohmann::ordered_json(nullptr)},
-                  {"RPI", rpi},
-                  {"source", r.limit_source}};
-    j["RPI"] = rpi;
-    j["achieved"] = p.achieved;
-    return j;
-  };
-  nlohmann::ordered_json j;
-  j["param"] = r.param;
-  j["method"] = r.method;
-  j["best"] = point(r.best);
-  if (!r.scan.empty()) {
-    j["scan"] = nlohmann::ordered_json::array();
-    for (const auto& p : r.scan) j["scan"].push_back(point(p));
-  }
-  return j.dump(2) + "\n";
 }
 
 }  // namespace mountscreen::screen

@@ -21,24 +21,33 @@ namespace mountscreen::screen {
 
 struct TuneGoal {
   enum class Kind { included, min_rpi } kind = Kind::included;
-  std::int64_t included = 0;  // for Kind::included
-  // How the goal was asked for (e.g. "--included 5000"), for the message when no
-  // value of the param can meet it.
+  // For Kind::included: `included` setups, or, when `match` is given, as many as that
+  // rule set includes (two rule sets share a switch-over threshold exactly when they
+  // include the same number of setups).
+  std::int64_t included = 0;
+  std::optional<RuleSource> match;
+  // How the goal was asked for (e.g. "--included 5000", "--match-switchover"), for
+  // the message when no value of the param can meet it.
   std::string asked;
 };
 
 struct TuneSpec {
-  std::string rules_path;
+  RuleSource rules;  // the rule set tuned; rules.overrides fix its other params
   std::string param;
   std::optional<std::pair<double, double>> range;  // --range LO:HI
   TuneGoal goal;
-  LimitSpec limit;                                   // for min_rpi
-  std::map<std::string, double> overrides;           // --set, for the other params
+  // The limit threshold for the RPI, held fixed while tuning: `limit`, else the
+  // `percentile` of the metric over the setups `limit_from` includes, else over those
+  // the rule set as written includes.
+  std::optional<double> limit;
+  std::optional<RuleSource> limit_from;
+  double percentile = 95.0;
   // A second param scanned on a grid, the first solved at each grid point.
   std::optional<std::string> scan_param;
   double scan_lo = 0.0, scan_hi = 0.0;
   int scan_steps = 0;
-  exec::Executor* executor = nullptr;  // runs every evaluation (not owned; null: the caller's thread)
+  exec::Executor* executor =
+      nullptr;  // runs every evaluation (not owned; null: the caller's thread)
 };
 
 struct TunePoint {
@@ -47,12 +56,12 @@ struct TunePoint {
   std::int64_t included = 0;             // from the verifying evaluation
   double rpi = 0.0;                      // at the limit threshold
   double limit = 0.0;
-  bool achieved = true;                  // the goal could be met exactly
+  bool achieved = true;  // the goal could be met exactly
 };
 
 struct TuneResult {
   std::string param;
-  std::string method;  // "exact sweep over N breakpoints" or "bisection" / "grid scan"
+  std::string method;        // "exact sweep over N breakpoints" or "bisection" / "grid scan"
   std::string limit_source;  // how the limit threshold was chosen, in words
   TunePoint best;
   std::vector<TunePoint> scan;  // one per grid point when a second param is scanned
@@ -60,13 +69,10 @@ struct TuneResult {
 
 // Throws InputError `tune-impossible-goal` for an included count no value can give
 // (below 1, above the valid rows, or above the rows the other requirements pass).
-TuneResult tune(const TuneSpec& spec, const Dataset& data);
+TuneResult tune(const TuneSpec& spec, const io::Dataset& data);
 
 // Rewrites the values of the named `param` statements of a rule file in place,
 // keeping everything else (comments, layout) byte for byte; atomic.
 void write_params(const std::string& rules_path, const std::map<std::string, double>& values);
-
-std::string render_text(const TuneResult& r);
-std::string render_json(const TuneResult& r);
 
 }  // namespace mountscreen::screen

@@ -63,7 +63,8 @@ target_compile_definitions(program_avx2_test PRIVATE MS_TEST_AVX2_KERNEL)
 mountscreen_add_test(ranges_test SOURCES expr/ranges_test.cpp LIBS mountscreen_expr mountscreen_test_support)
 mountscreen_add_test(evaluation_test SOURCES screen/evaluation_test.cpp LIBS mountscreen_screen mountscreen_test_support)
 mountscreen_add_test(metrics_test SOURCES screen/metrics_test.cpp LIBS mountscreen_screen)
-mountscreen_add_test(screening_test SOURCES screen/screening_test.cpp LIBS mountscreen_screen mountscreen_test_support)
+mountscreen_add_test(screening_test SOURCES screen/screening_test.cpp LIBS mountscreen_report mountscreen_test_support)
+mountscreen_add_test(request_test SOURCES screen/request_test.cpp LIBS mountscreen_screen mountscreen_test_support)
 mountscreen_add_test(metric_bins_test SOURCES screen/metric_bins_test.cpp LIBS mountscreen_screen)
 mountscreen_add_test(scan_pipeline_test SOURCES screen/scan_pipeline_test.cpp LIBS mountscreen_screen mountscreen_test_support)
 mountscreen_add_test(screen_command_test SOURCES cli/screen_command_test.cpp
@@ -72,7 +73,7 @@ mountscreen_add_test(screen_command_test SOURCES cli/screen_command_test.cpp
 target_compile_definitions(screen_command_test PRIVATE
   MOUNTSCREEN_HAVE_REPORT=$<BOOL:${MOUNTSCREEN_BUILD_REPORT}>)
 mountscreen_add_test(golden_rules_test SOURCES screen/golden_rules_test.cpp
-  LIBS mountscreen_screen mountscreen_test_support nlohmann_json::nlohmann_json RUNS_SCREEN)
+  LIBS mountscreen_report mountscreen_test_support nlohmann_json::nlohmann_json RUNS_SCREEN)
 
 if(MOUNTSCREEN_BUILD_REPORT)
   mountscreen_add_test(report_test SOURCES report/report_test.cpp

@@ -17,8 +17,8 @@ struct Direct {
 
 // The figures of "the n smallest (or largest) values of c included", counted directly
 // from the definitions of docs/screening.md (no selection, no screen code).
-Direct direct(const std::vector<double>& c, const std::vector<double>& m, std::size_t n, bool smallest,
-              double limit) {
+Direct direct(const std::vector<double>& c, const std::vector<double>& m, std::size_t n,
+              bool smallest, double limit) {
   std::vector<std::size_t> order(c.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return c[x] < c[y]; });
@@ -41,7 +41,7 @@ Direct direct(const std::vector<double>& c, const std::vector<double>& m, std::s
 using RankTest = fixtures::DiscoverTest;
 
 RankResult rank_at(const std::string& path, std::int64_t n, double limit, Objective o) {
-  const auto data = screen::Dataset::open(path);
+  const auto data = io::Dataset::open(path);
   RankRequest req;
   req.target.metric = "VDV";
   req.target.n = n;
@@ -59,7 +59,8 @@ TEST_F(RankTest, EachColumnsBestLimitMatchesADirectCountAndTheOrderIsByRpi) {
   for (std::size_t i = 0; i + 1 < r.columns.size(); ++i)
     EXPECT_LE(r.columns[i].figures.switch_over.at.rpi, r.columns[i + 1].figures.switch_over.at.rpi);
   for (const RankEntry& e : r.columns) {
-    const auto k = static_cast<std::size_t>(std::find(s.names.begin(), s.names.end(), e.column) - s.names.begin());
+    const auto k = static_cast<std::size_t>(std::find(s.names.begin(), s.names.end(), e.column) -
+                                            s.names.begin());
     const Direct le = direct(s.cols[k], s.cols[6], 230, true, 105.0);
     const Direct ge = direct(s.cols[k], s.cols[6], 230, false, 105.0);
     const Direct& want = le.rpi_switch <= ge.rpi_switch ? le : ge;
@@ -70,10 +71,12 @@ TEST_F(RankTest, EachColumnsBestLimitMatchesADirectCountAndTheOrderIsByRpi) {
     EXPECT_NEAR(e.figures.limit->rpi, want.rpi_limit, 1e-12) << e.column;
     // The threshold really includes n rows.
     std::size_t in = 0;
-    for (const double v : s.cols[k]) in += e.direction == "<=" ? v <= e.threshold : v >= e.threshold;
+    for (const double v : s.cols[k])
+      in += e.direction == "<=" ? v <= e.threshold : v >= e.threshold;
     EXPECT_EQ(in, 230u) << e.column;
   }
-  const auto a = std::find_if(r.columns.begin(), r.columns.end(), [](const RankEntry& e) { return e.column == "a"; });
+  const auto a = std::find_if(r.columns.begin(), r.columns.end(),
+                              [](const RankEntry& e) { return e.column == "a"; });
   ASSERT_NE(a, r.columns.end());
   EXPECT_EQ(a->twins, std::vector<std::string>{"a_twin"});
   ASSERT_EQ(r.skipped.size(), 1u);
@@ -100,7 +103,8 @@ TEST(Spearman, ClosedFormWithoutTiesAndOneForMonotoneMaps) {
   auto ranks = [](const std::vector<double>& v) {
     std::vector<double> r(v.size());
     for (std::size_t i = 0; i < v.size(); ++i)
-      r[i] = 1.0 + static_cast<double>(std::count_if(v.begin(), v.end(), [&](double x) { return x < v[i]; }));
+      r[i] = 1.0 + static_cast<double>(
+                       std::count_if(v.begin(), v.end(), [&](double x) { return x < v[i]; }));
     return r;
   };
   const auto ra = ranks(a), rb = ranks(b);

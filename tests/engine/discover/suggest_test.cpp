@@ -38,8 +38,9 @@ std::int64_t exhaustive_best(const std::vector<double>& x, const std::vector<dou
   std::iota(order.begin(), order.end(), 0);
   auto resort = [&](double phi) {
     const double c = std::cos(phi), s = std::sin(phi);
-    std::sort(order.begin(), order.end(),
-              [&](std::uint32_t p, std::uint32_t q) { return c * y[p] - s * x[p] < c * y[q] - s * x[q]; });
+    std::sort(order.begin(), order.end(), [&](std::uint32_t p, std::uint32_t q) {
+      return c * y[p] - s * x[p] < c * y[q] - s * x[q];
+    });
     for (std::uint32_t k = 0; k < rows; ++k) pos[order[k]] = k;
   };
   resort(-1e-9);
@@ -51,7 +52,8 @@ std::int64_t exhaustive_best(const std::vector<double>& x, const std::vector<dou
     if (pa + 1 == pb || pb + 1 == pa) {
       const auto lo = std::min(pa, pb);
       if (lo + 1 == n) {  // the swap crosses the boundary of the included set
-        g += static_cast<std::int64_t>(good[order[lo + 1]]) - static_cast<std::int64_t>(good[order[lo]]);
+        g += static_cast<std::int64_t>(good[order[lo + 1]]) -
+             static_cast<std::int64_t>(good[order[lo]]);
       }
       std::swap(order[pa], order[pb]);
       pos[order[pa]] = pa;
@@ -72,7 +74,7 @@ using SuggestTest = fixtures::DiscoverTest;
 TEST_F(SuggestTest, TheWinnerIsWithinOneHundredthOfAnExhaustiveScanOfTheSearchedPairs) {
   const std::size_t rows = 600, n = 200;
   const auto s = fixtures::small_data(dir.string(), rows, 21);
-  const auto data = screen::Dataset::open(s.path);
+  const auto data = io::Dataset::open(s.path);
   SuggestRequest req;
   req.target.metric = "VDV";
   req.target.n = static_cast<std::int64_t>(n);
@@ -98,13 +100,15 @@ TEST_F(SuggestTest, TheWinnerIsWithinOneHundredthOfAnExhaustiveScanOfTheSearched
   for (std::size_t i = 0; i < rows; ++i) bt += good[i] = m[i] <= t ? 1 : 0;
   std::vector<std::size_t> cols;
   for (const auto& e : r.ranking.columns)
-    cols.push_back(static_cast<std::size_t>(std::find(s.names.begin(), s.names.end(), e.column) - s.names.begin()));
+    cols.push_back(static_cast<std::size_t>(std::find(s.names.begin(), s.names.end(), e.column) -
+                                            s.names.begin()));
   ASSERT_EQ(cols.size(), 4u);
   std::int64_t best = 0;
   for (std::size_t p = 0; p < cols.size(); ++p)
     for (std::size_t q = p + 1; q < cols.size(); ++q)
       best = std::max(best, exhaustive_best(s.cols[cols[p]], s.cols[cols[q]], good, n));
-  const double best_rpi = static_cast<double>(static_cast<std::int64_t>(n) + bt - 2 * best) / static_cast<double>(bt);
+  const double best_rpi =
+      static_cast<double>(static_cast<std::int64_t>(n) + bt - 2 * best) / static_cast<double>(bt);
   EXPECT_GE(won.switch_over.at.rpi, best_rpi - 1e-12);  // nothing beats the exhaustive scan
   EXPECT_LE(won.switch_over.at.rpi, best_rpi + 0.01);
   // The data's line is in the (a, b) plane.
@@ -114,7 +118,7 @@ TEST_F(SuggestTest, TheWinnerIsWithinOneHundredthOfAnExhaustiveScanOfTheSearched
 
 TEST_F(SuggestTest, TheWrittenRuleIsWhatCompareMeasuresAndTheSplitIsByIds) {
   const auto s = fixtures::small_data(dir.string(), 900, 4);
-  const auto data = screen::Dataset::open(s.path);
+  const auto data = io::Dataset::open(s.path);
   SuggestRequest req;
   req.target.metric = "VDV";
   req.target.n = 300;
@@ -141,7 +145,8 @@ TEST_F(SuggestTest, TheWrittenRuleIsWhatCompareMeasuresAndTheSplitIsByIds) {
   ASSERT_TRUE(r.bootstrap.switch_over_rpi.has_value());
   EXPECT_LE(r.bootstrap.switch_over_rpi->lo, r.bootstrap.switch_over_rpi->hi);
   // The search's inner step: G counts good rows among the n smallest.
-  std::vector<double> v = {with_flag(3.0, true), with_flag(1.0, false), with_flag(2.0, true), with_flag(0.5, true)};
+  std::vector<double> v = {with_flag(3.0, true), with_flag(1.0, false), with_flag(2.0, true),
+                           with_flag(0.5, true)};
   EXPECT_EQ(included_good(v, 2), 1);  // 0.5 (good) and 1.0 (not)
 }
 

@@ -14,7 +14,8 @@
 namespace mountscreen::report {
 namespace {
 
-const std::string kMcLike = std::string(MOUNTSCREEN_TEST_DATA_DIR) + "/parquet/mc_like_small.parquet";
+const std::string kMcLike =
+    std::string(MOUNTSCREEN_TEST_DATA_DIR) + "/parquet/mc_like_small.parquet";
 
 using fixtures::write_text;
 
@@ -30,9 +31,11 @@ nlohmann::json model_of(const std::string& html) {
 struct Fixture {
   fixtures::TempDir tmp{"report"};
   const std::filesystem::path& dir = tmp.path();
-  screen::Dataset data = screen::Dataset::open(kMcLike);
+  io::Dataset data = io::Dataset::open(kMcLike);
   expr::RuleSet line = screen::load_rules(
-      write_text(dir.string(), "line.req", "metric VDV\nrequire line: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\n"), data);
+      write_text(dir.string(), "line.req",
+                 "metric VDV\nrequire line: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\n"),
+      data);
   expr::RuleSet two =
       screen::load_rules(write_text(dir.string(), "two.req",
                                     "require a: EA_CG_z <= 400\nrequire b: Gamma[1][1][1] < 0.3\n"),
@@ -59,7 +62,9 @@ TEST(Report, DefaultPlaneIsWhatTheFirstRequirementRelates) {
   ReportOptions o;
   o.scatter = {{"Gamma[5][1][5]", "EA_CG_z"}};
   const std::string html = f.render({&f.line}, o);
-  const auto m = nlohmann::json::parse(html.substr(html.find("report-model\">") + 14, html.find("</script>", html.find("report-model\">")) - html.find("report-model\">") - 14));
+  const auto m = nlohmann::json::parse(html.substr(
+      html.find("report-model\">") + 14,
+      html.find("</script>", html.find("report-model\">")) - html.find("report-model\">") - 14));
   EXPECT_EQ(m["rule_sets"][0]["scatter"][0]["x"], a.x);
 }
 
@@ -105,7 +110,8 @@ TEST(Report, HistogramsCountEveryRowOnSharedBins) {
     EXPECT_EQ(s["hist"]["included"].size(), m["bins"]["count"].get<std::size_t>());
   }
   // The thresholds lie inside the binned range.
-  const double lo = m["bins"]["start"], hi = lo + m["bins"]["step"].get<double>() * m["bins"]["count"].get<double>();
+  const double lo = m["bins"]["start"],
+               hi = lo + m["bins"]["step"].get<double>() * m["bins"]["count"].get<double>();
   EXPECT_LE(lo, m["limit"]["value"].get<double>());
   EXPECT_GE(hi, m["limit"]["value"].get<double>());
 }
@@ -140,7 +146,8 @@ TEST(Report, SampleKeepsTheBoundaryBandDense) {
   const auto& s = m["rule_sets"][0]["sample"];
   EXPECT_EQ(s["shown"].get<std::size_t>(), 500u);
   EXPECT_EQ(s["band_taken"].get<std::size_t>(), 250u);
-  EXPECT_EQ(s["band_size"].get<std::size_t>() + s["rest_size"].get<std::size_t>(), s["valid"].get<std::size_t>());
+  EXPECT_EQ(s["band_size"].get<std::size_t>() + s["rest_size"].get<std::size_t>(),
+            s["valid"].get<std::size_t>());
   EXPECT_EQ(m["rule_sets"][0]["scatter"][0]["n"].get<std::size_t>(), 500u);
 }
 
@@ -151,7 +158,9 @@ std::vector<std::uint8_t> bytes_of(const std::string& b64) {
   int bits = 0;
   for (char ch : b64) {
     if (ch == '=') break;
-    const auto at = std::string_view("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/").find(ch);
+    const auto at =
+        std::string_view("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/")
+            .find(ch);
     acc = (acc << 6) | static_cast<std::uint32_t>(at);
     bits += 6;
     if (bits >= 8) bits -= 8, bytes.push_back(static_cast<std::uint8_t>(acc >> bits));
@@ -180,10 +189,11 @@ TEST(Report, ScatterSampleIsTheDatasetsValuesOnASubPixelGrid) {
   std::vector<double> x, y, v;
   std::size_t included = 0;
   for (std::size_t b = 0, row = 0; b < f.data.num_batches(); ++b) {
-    const screen::DoubleBatch batch = f.data.read(b, {plane["x"], plane["y"]});
+    const io::DoubleBatch batch = f.data.read(b, {plane["x"], plane["y"]});
     for (std::size_t i = 0; i < batch.rows; ++i, ++row) {
       if (!(run.rows[0].flags[row] & screen::kValid)) continue;
-      x.push_back(batch.values[0][i]), y.push_back(batch.values[1][i]), v.push_back(run.rows[0].metric[row]);
+      x.push_back(batch.values[0][i]), y.push_back(batch.values[1][i]),
+          v.push_back(run.rows[0].metric[row]);
       if (run.rows[0].flags[row] & screen::kIncluded) ++included;
     }
   }
@@ -191,7 +201,8 @@ TEST(Report, ScatterSampleIsTheDatasetsValuesOnASubPixelGrid) {
   for (auto [name, want] : {std::pair{"xs", &x}, std::pair{"ys", &y}, std::pair{"v", &v}}) {
     const auto got = decode(plane[name]);
     ASSERT_EQ(got.size(), want->size()) << name;
-    const double step = (plane[name]["hi"].get<double>() - plane[name]["lo"].get<double>()) / 65534.0;
+    const double step =
+        (plane[name]["hi"].get<double>() - plane[name]["lo"].get<double>()) / 65534.0;
     EXPECT_GT(step, 0.0);
     for (std::size_t i = 0; i < got.size(); ++i) {
       ASSERT_NEAR(got[i], (*want)[i], 0.5 * step * (1 + 1e-9)) << name << " " << i;

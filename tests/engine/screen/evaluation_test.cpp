@@ -1,5 +1,5 @@
-#include "engine/exec/executor.hpp"
 #include "engine/screen/evaluation.hpp"
+#include "engine/exec/executor.hpp"
 
 #include <gtest/gtest.h>
 
@@ -29,7 +29,7 @@ TEST(Evaluation, CountsMatchDuckDbOnTheMcLikeFixture) {
   //   quantile_cont(VDV, 0.95)                     -> 5.1669723869455995
   const fixtures::TempDir tmp("eval-duckdb");
   const std::filesystem::path& dir = tmp.path();
-  const Dataset data = Dataset::open(kMcLike);
+  const io::Dataset data = io::Dataset::open(kMcLike);
   const expr::RuleSet a = load_rules(
       write_text(dir.string(), "a.req", "require r: EA_CG_z <= 1250 * Gamma[5][1][5] + 95.7\n"),
       data);
@@ -52,7 +52,7 @@ TEST(Evaluation, CountsMatchDuckDbOnTheMcLikeFixture) {
 TEST(Evaluation, PartitionAndConjunctionProperties) {
   const fixtures::TempDir tmp("eval-props");
   const std::filesystem::path& dir = tmp.path();
-  const Dataset data = Dataset::open(kMcLike);
+  const io::Dataset data = io::Dataset::open(kMcLike);
   const expr::RuleSet a =
       load_rules(write_text(dir.string(), "a.req", "require a: EA_CG_z <= 400\n"), data);
   const expr::RuleSet ab =
@@ -80,7 +80,7 @@ TEST(Evaluation, NullAndNanRowsAreInvalidNotExcluded) {
   const std::filesystem::path& dir = tmp.path();
   const std::string csv = dir.string() + "/d.csv";
   std::ofstream(csv) << "VDV,x\n1.0,1\n2.0,\n,3\n4.0,NaN\n5.0,10\n";
-  const Dataset data = Dataset::open(csv);
+  const io::Dataset data = io::Dataset::open(csv);
   const expr::RuleSet r =
       load_rules(write_text(dir.string(), "r.req", "require small: x <= 5\n"), data);
   const auto rows = evaluate({&r}, data);
@@ -145,7 +145,7 @@ bool same_rows(const RuleSetRows& a, const RuleSetRows& b) {
 TEST(Evaluation, RowGroupStatisticsSkipWorkWithoutChangingResults) {
   const fixtures::TempDir tmp("eval-stats");
   const std::filesystem::path& dir = tmp.path();
-  const Dataset data = Dataset::open(write_sorted_groups(dir.string()));
+  const io::Dataset data = io::Dataset::open(write_sorted_groups(dir.string()));
   ASSERT_EQ(data.num_batches(), 8U);
   const expr::RuleSet one = load_rules(
       write_text(dir.string(), "one.req", "require a: x <= 35\nrequire b: y < 0.7\n"), data);
@@ -198,7 +198,7 @@ TEST(Evaluation, ResultsDoNotDependOnThreadsWhateverTheBinScale) {
   // everywhere, so its scale comes from the file.
   const fixtures::TempDir tmp("eval-threads");
   const std::filesystem::path& dir = tmp.path();
-  const Dataset data = Dataset::open(write_sorted_groups(dir.string()));
+  const io::Dataset data = io::Dataset::open(write_sorted_groups(dir.string()));
   ASSERT_FALSE(data.value_bounds("VDV").has_value());
   ASSERT_TRUE(data.value_bounds("z").has_value());
   const expr::RuleSet by_vdv = load_rules(
@@ -243,7 +243,7 @@ TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
   // from the file.
   const fixtures::TempDir tmp("eval-gather");
   const std::filesystem::path& dir = tmp.path();
-  const Dataset data = Dataset::open(write_sorted_groups(dir.string()));
+  const io::Dataset data = io::Dataset::open(write_sorted_groups(dir.string()));
   const expr::RuleSet by_vdv = load_rules(
       write_text(dir.string(), "v.req", "require a: x <= 35\nrequire b: y < 0.7\n"), data);
   const expr::RuleSet by_z = load_rules(

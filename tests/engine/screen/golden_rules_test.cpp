@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "engine/report/screen_text.hpp"
 #include "engine/screen/evaluation.hpp"
 #include "engine/screen/metrics.hpp"
 #include "engine/screen/screening.hpp"
@@ -19,6 +20,9 @@
 
 namespace mountscreen::screen {
 namespace {
+
+using report::render_json;
+using report::render_text;
 
 namespace fs = std::filesystem;
 
@@ -30,7 +34,8 @@ struct Case {
 std::vector<Case> load_cases() {
   std::vector<Case> cases;
   std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(std::string(MOUNTSCREEN_SOURCE_DIR) + "/tests/rules")) {
+  for (const auto& e :
+       fs::directory_iterator(std::string(MOUNTSCREEN_SOURCE_DIR) + "/tests/rules")) {
     if (e.path().extension() == ".reqtest") files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
@@ -82,7 +87,7 @@ nlohmann::json without_scan(const std::string& json) {
 // `screen REQ CSV [--limit T] --format json` against the report made in process from
 // every row with the same limit.
 void expect_cli_agrees(const std::string& req, const std::string& csv, const expr::RuleSet& rs,
-                       const Dataset& data, const std::string& limit) {
+                       const io::Dataset& data, const std::string& limit) {
   std::vector<std::string> args{req, csv, "--format", "json"};
   LimitSpec spec;
   if (!limit.empty()) {
@@ -109,7 +114,7 @@ TEST(GoldenRules, EveryCase) {
     const std::string req = (dir / (c.name + ".req")).string();
     std::ofstream(csv) << c.data;
     std::ofstream(req) << c.rules;
-    const Dataset data = Dataset::open(csv);
+    const io::Dataset data = io::Dataset::open(csv);
     std::istringstream first(c.expect.at(0));
     std::string w1, w2, code, pos;
     first >> w1 >> w2;
@@ -130,7 +135,8 @@ TEST(GoldenRules, EveryCase) {
           want >> kind >> code >> pos;
           EXPECT_EQ(kind, "error") << c.expect[k];
           EXPECT_EQ(items[k].code, code) << all;
-          EXPECT_EQ(std::to_string(items[k].span.line) + ":" + std::to_string(items[k].span.column), pos)
+          EXPECT_EQ(std::to_string(items[k].span.line) + ":" + std::to_string(items[k].span.column),
+                    pos)
               << all;
         }
         if (!c.message.empty()) {
@@ -148,9 +154,11 @@ TEST(GoldenRules, EveryCase) {
     const auto rows = evaluate({&rs}, data);
     const Counts n = count(rows[0]);
     const Switchover sw = switchover(rows[0]);
-    std::map<std::string, std::int64_t> got = {{"total", n.total},       {"valid", n.valid},
-                                              {"invalid", n.invalid},   {"included", n.included},
-                                              {"excluded", n.excluded}};
+    std::map<std::string, std::int64_t> got = {{"total", n.total},
+                                               {"valid", n.valid},
+                                               {"invalid", n.invalid},
+                                               {"included", n.included},
+                                               {"excluded", n.excluded}};
     for (const std::string& e : c.expect) {
       std::istringstream s(e);
       std::string key, label;
@@ -174,7 +182,8 @@ TEST(GoldenRules, EveryCase) {
         s >> label >> want;
         std::int64_t value = -1;
         for (std::size_t q = 0; q < rs.requirements.size(); ++q) {
-          if (rs.requirements[q].label == label) value = key == "fails" ? rows[0].fails[q] : rows[0].alone[q];
+          if (rs.requirements[q].label == label)
+            value = key == "fails" ? rows[0].fails[q] : rows[0].alone[q];
         }
         EXPECT_EQ(value, want) << e;
       } else {

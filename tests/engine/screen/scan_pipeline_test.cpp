@@ -72,7 +72,7 @@ struct Reference {
   std::vector<std::int32_t> first_failing;
 };
 
-Reference reference(const expr::RuleSet& rs, const Dataset& data) {
+Reference reference(const expr::RuleSet& rs, const io::Dataset& data) {
   Reference ref;
   const std::size_t nq = rs.requirements.size();
   ref.fails.assign(nq, 0);
@@ -80,7 +80,7 @@ Reference reference(const expr::RuleSet& rs, const Dataset& data) {
   for (std::size_t b = 0; b < data.num_batches(); ++b) {
     std::vector<std::string> names = rs.columns;
     names.push_back("id");
-    const DoubleBatch batch = data.read(b, names);
+    const io::DoubleBatch batch = data.read(b, names);
     for (std::size_t i = 0; i < batch.rows; ++i) {
       std::vector<double> row;
       bool valid = true;
@@ -94,9 +94,11 @@ Reference reference(const expr::RuleSet& rs, const Dataset& data) {
         if (expr::evaluate(rs.requirements[q].condition, row) == 0.0) failed.push_back(q);
       }
       const bool included = valid && failed.empty();
-      ref.flags.push_back(static_cast<std::uint8_t>((valid ? kValid : 0) | (included ? kIncluded : 0)));
+      ref.flags.push_back(
+          static_cast<std::uint8_t>((valid ? kValid : 0) | (included ? kIncluded : 0)));
       ref.metric.push_back(valid ? row[static_cast<std::size_t>(rs.metric_slot)] : std::nan(""));
-      ref.first_failing.push_back(valid && !failed.empty() ? static_cast<std::int32_t>(failed[0]) : -1);
+      ref.first_failing.push_back(valid && !failed.empty() ? static_cast<std::int32_t>(failed[0])
+                                                           : -1);
       ref.ids.push_back(static_cast<std::int64_t>(batch.values[rs.columns.size()][i]));
       if (!valid) continue;
       for (const std::size_t q : failed) {
@@ -128,8 +130,9 @@ const Fixture& fixture() {
     // program batch.
     for (const std::size_t rows : {5000, 1000, 777, 64}) x.files.push_back(write_rows(x.dir, rows));
     x.by_vdv = write_text(x.dir.string(), "v.req", "require a: x <= 35\nrequire b: y < 0.7\n");
-    x.by_z = write_text(x.dir.string(), "z.req",
-                        "metric z\nrequire lo: x >= 20 or y > 0.9\nrequire s: sqrt(z - 0.1) < 0.8\n");
+    x.by_z =
+        write_text(x.dir.string(), "z.req",
+                   "metric z\nrequire lo: x >= 20 or y > 0.9\nrequire s: sqrt(z - 0.1) < 0.8\n");
     return x;
   }();
   return f;
@@ -137,7 +140,7 @@ const Fixture& fixture() {
 
 TEST(ScanPipeline, KeptRowsEqualTheSerialReferenceForEveryLayoutAndThreadCount) {
   for (const std::string& file : fixture().files) {
-    const Dataset data = Dataset::open(file);
+    const io::Dataset data = io::Dataset::open(file);
     const expr::RuleSet by_vdv = load_rules(fixture().by_vdv, data);
     const expr::RuleSet by_z = load_rules(fixture().by_z, data);
     const Reference want_vdv = reference(by_vdv, data), want_z = reference(by_z, data);
@@ -175,7 +178,7 @@ TEST(ScanPipeline, KeptRowsEqualTheSerialReferenceForEveryLayoutAndThreadCount) 
 
 TEST(ScanPipeline, WithoutKeptRowsTheGatheredRowsAreTheReferenceRowsOfTheChosenBins) {
   for (const std::string& file : fixture().files) {
-    const Dataset data = Dataset::open(file);
+    const io::Dataset data = io::Dataset::open(file);
     const expr::RuleSet by_vdv = load_rules(fixture().by_vdv, data);
     const Reference want = reference(by_vdv, data);
     for (const int threads : {1, 2, 3, 8}) {
@@ -188,8 +191,7 @@ TEST(ScanPipeline, WithoutKeptRowsTheGatheredRowsAreTheReferenceRowsOfTheChosenB
       // The keys of the reference's valid metric values between 1.5 and 2.5.
       o.gather = [&](const std::vector<MetricBins>& first) {
         ++calls;
-        return std::vector<std::vector<KeyRange>>(first.size(),
-                                                  {{order_key(1.5), order_key(2.5)}});
+        return std::vector<std::vector<KeyRange>>(first.size(), {{order_key(1.5), order_key(2.5)}});
       };
       const auto got = ScanPipeline({&by_vdv}, data, o).run();
       const std::string where = file + ", " + std::to_string(threads) + " threads";
@@ -228,14 +230,15 @@ TEST(ScanPipeline, ChunksThatOnlyDecidedRequirementsReadAreNotRead) {
   // left unread; y and VDV are always read (y's NaNs, VDV the metric with NaNs).
   const fixtures::TempDir tmp("scan-pipeline-stats");
   const std::filesystem::path& dir = tmp.path();
-  const std::string rules = write_text(dir.string(), "x.req", "require a: x <= 35\nrequire b: y < 0.7\n");
+  const std::string rules =
+      write_text(dir.string(), "x.req", "require a: x <= 35\nrequire b: y < 0.7\n");
   std::int64_t skipped_anywhere = 0;
   for (const std::string& file : fixture().files) {
-    const Dataset data = Dataset::open(file);
+    const io::Dataset data = io::Dataset::open(file);
     const expr::RuleSet rs = load_rules(rules, data);
     std::int64_t decided_groups = 0;
     for (std::size_t b = 0; b < data.num_batches(); ++b) {
-      const DoubleBatch x = data.read(b, {"x"});
+      const io::DoubleBatch x = data.read(b, {"x"});
       const auto [lo, hi] = std::minmax_element(x.values[0].begin(), x.values[0].end());
       decided_groups += *hi <= 35.0 || *lo > 35.0;
     }
@@ -289,7 +292,7 @@ TEST(ScanPipeline, TheFirstDamagedChunkInFileOrderDecidesTheError) {
     std::memset(bytes.data() + from, 0xAB, static_cast<std::size_t>(hi - from));
   }
   const std::string bad = write_text(dir.string(), "damaged.parquet", bytes);
-  const Dataset data = Dataset::open(bad);
+  const io::Dataset data = io::Dataset::open(bad);
   const expr::RuleSet rules = load_rules(fixture().by_vdv, data);
   for (const int threads : {1, 2, 3, 8}) {
     exec::Executor executor(threads);
@@ -306,15 +309,15 @@ TEST(ScanPipeline, TheFirstDamagedChunkInFileOrderDecidesTheError) {
       ASSERT_TRUE(d.span.byte_offset.has_value()) << threads << " threads";
       const auto at = static_cast<std::int64_t>(*d.span.byte_offset);
       EXPECT_TRUE(at >= first.first && at < first.second)
-          << threads << " threads: byte " << at << ", not in the chunk at [" << first.first
-          << ", " << first.second << ")";
+          << threads << " threads: byte " << at << ", not in the chunk at [" << first.first << ", "
+          << first.second << ")";
       EXPECT_NE(d.message.find("'x'"), std::string::npos) << d.message;
     }
   }
 }
 
 TEST(ScanPipeline, RunsOnceAndRefusesOptionsThatCannotWork) {
-  const Dataset data = Dataset::open(fixture().files[0]);
+  const io::Dataset data = io::Dataset::open(fixture().files[0]);
   const expr::RuleSet rules = load_rules(fixture().by_vdv, data);
   ScanPipeline once({&rules}, data, {});
   EXPECT_EQ(once.run().size(), 1U);

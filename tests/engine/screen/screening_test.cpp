@@ -6,10 +6,14 @@
 #include <random>
 
 #include "engine/io/parquet/writer.hpp"
+#include "engine/report/screen_text.hpp"
 #include "tests/support/files.hpp"
 
 namespace mountscreen::screen {
 namespace {
+
+using report::render_json;
+using report::render_text;
 
 using fixtures::write_text;
 
@@ -62,7 +66,8 @@ TEST(RunScreen, WithoutKeptRowsTheReportIsTheSame) {
   // a given one and one from a reference; the rows are in random order, so one pass.
   const fixtures::TempDir tmp("screen-gather");
   const std::filesystem::path& dir = tmp.path();
-  const Dataset data = Dataset::open(write_groups(dir.string() + "/fair.parquet", 12, 5000, false));
+  const io::Dataset data =
+      io::Dataset::open(write_groups(dir.string() + "/fair.parquet", 12, 5000, false));
   const expr::RuleSet a = load_rules(
       write_text(dir.string(), "a.req", "require a: x <= 0.6\nrequire b: y > 0.2\n"), data);
   const expr::RuleSet b =
@@ -93,8 +98,8 @@ TEST(RunScreen, AnUnfairFirstRowGroupHasItsMissedBinsReadAgain) {
   // the missed bins, must give the report of a run that kept every row.
   const fixtures::TempDir tmp("screen-unfair");
   const std::filesystem::path& dir = tmp.path();
-  const Dataset data =
-      Dataset::open(write_groups(dir.string() + "/unfair.parquet", 12, 5000, true));
+  const io::Dataset data =
+      io::Dataset::open(write_groups(dir.string() + "/unfair.parquet", 12, 5000, true));
   const expr::RuleSet a =
       load_rules(write_text(dir.string(), "a.req", "require a: x <= 0.6\n"), data);
   ScreenOptions keep, gather;

@@ -10,12 +10,23 @@
 #include <vector>
 
 #include "engine/exec/executor.hpp"
-#include "engine/expr/binder.hpp"
-#include "engine/expr/ranges.hpp"
+#include "engine/diag/diagnostic.hpp"
 #include "engine/io/parquet/reader.hpp"
 #include "engine/io/table.hpp"
 
-namespace mountscreen::screen {
+namespace mountscreen::io {
+
+// A column as the dataset offers it to rules: numeric ones (DOUBLE, FLOAT, integers,
+// booleans) are read as doubles; strings are not.
+struct ColumnInfo {
+  std::string name;
+  bool numeric = true;
+};
+
+// Bounds every value of a column chunk lies in: lo <= v <= hi, no NULL and no NaN.
+struct ChunkRange {
+  double lo = 0.0, hi = 0.0;
+};
 
 struct DoubleBatch {
   std::size_t rows = 0;
@@ -33,8 +44,8 @@ struct BatchView {
   std::vector<const double*> values;
   std::vector<const std::uint8_t*> validity;
 
-  std::vector<io::Column> storage;             // per requested column: its decoded chunk
-  std::vector<io::parquet::DoubleChunk> doubles;  // per requested column: a DOUBLE one's
+  std::vector<Column> storage;                      // per requested column: its decoded chunk
+  std::vector<parquet::DoubleChunk> doubles;      // per requested column: a DOUBLE one's
   std::vector<std::vector<double>> converted;  // non-DOUBLE columns as doubles
 };
 
@@ -51,7 +62,7 @@ class Dataset {
   ~Dataset();
 
   [[nodiscard]] const std::string& path() const;
-  [[nodiscard]] std::vector<expr::ColumnInfo> columns() const;
+  [[nodiscard]] std::vector<ColumnInfo> columns() const;
   [[nodiscard]] std::int64_t num_rows() const;
   [[nodiscard]] std::size_t num_batches() const;
   // Key-value metadata (Parquet) for provenance; empty for CSV.
@@ -75,7 +86,7 @@ class Dataset {
   // when the column chunk holds no NULL and no NaN and its min/max are trustworthy
   // (integers and booleans; floating-point columns only in files whose writer states
   // that a chunk with min/max has no NaN: `mountscreen.float_statistics` = `nan-free`).
-  [[nodiscard]] std::vector<std::optional<expr::ValueRange>> column_ranges(
+  [[nodiscard]] std::vector<std::optional<ChunkRange>> column_ranges(
       std::size_t b, const std::vector<std::string>& names) const;
   // The smallest and largest value the statistics of every batch state for a numeric
   // column, whatever wrote them (NaN bounds ignored), or nothing when a batch has
@@ -88,4 +99,4 @@ class Dataset {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace mountscreen::screen
+}  // namespace mountscreen::io

@@ -1,4 +1,4 @@
-#include "engine/screen/dataset.hpp"
+#include "engine/io/dataset.hpp"
 
 #include <fmt/format.h>
 
@@ -11,17 +11,17 @@
 #include "engine/io/parquet/column_statistics.hpp"
 #include "engine/io/parquet/reader.hpp"
 
-namespace mountscreen::screen {
+namespace mountscreen::io {
 
 namespace {
 
-bool numeric(io::ValueType t) {
-  return t == io::ValueType::float64 || t == io::ValueType::float32 || t == io::ValueType::int32 ||
-         t == io::ValueType::int64 || t == io::ValueType::boolean;
+bool numeric(ValueType t) {
+  return t == ValueType::float64 || t == ValueType::float32 || t == ValueType::int32 ||
+         t == ValueType::int64 || t == ValueType::boolean;
 }
 
 // A column chunk's min or max as a double, when the statistics hold one.
-std::optional<double> stat_as_double(const io::parquet::StatValue& v) {
+std::optional<double> stat_as_double(const parquet::StatValue& v) {
   if (const auto* x = std::get_if<double>(&v)) return *x;
   if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
   if (const auto* t = std::get_if<bool>(&v)) return *t ? 1.0 : 0.0;
@@ -32,8 +32,8 @@ std::optional<double> stat_as_double(const io::parquet::StatValue& v) {
 
 struct Dataset::Impl {
   std::string path;
-  std::optional<io::parquet::ParquetReader> parquet;
-  std::optional<io::Table> csv;
+  std::optional<parquet::ParquetReader> parquet;
+  std::optional<Table> csv;
   bool float_statistics_nan_free = false;
 };
 
@@ -45,18 +45,18 @@ Dataset::~Dataset() = default;
 Dataset Dataset::open(const std::string& path, exec::Executor* executor, Diagnostics* warnings) {
   auto impl = std::make_unique<Impl>();
   impl->path = path;
-  if (io::csv::looks_like_csv(path)) {
-    io::csv::CsvOptions csv_options;
+  if (csv::looks_like_csv(path)) {
+    csv::CsvOptions csv_options;
     csv_options.warnings = warnings;
-    impl->csv = io::csv::read_csv(path, csv_options);
+    impl->csv = csv::read_csv(path, csv_options);
   } else {
     // The projected columns of a row group are decoded side by side on the executor's
     // threads; the values do not depend on their count.
-    io::parquet::ReaderOptions options;
+    parquet::ReaderOptions options;
     options.executor = executor;
-    impl->parquet = io::parquet::ParquetReader::open(path, options);
+    impl->parquet = parquet::ParquetReader::open(path, options);
     for (const auto& e : impl->parquet->key_value_metadata()) {
-      if (e.key == io::parquet::kFloatStatisticsKey && e.value == io::parquet::kFloatStatisticsNanFree) {
+      if (e.key == parquet::kFloatStatisticsKey && e.value == parquet::kFloatStatisticsNanFree) {
         impl->float_statistics_nan_free = true;
       }
     }
@@ -66,8 +66,8 @@ Dataset Dataset::open(const std::string& path, exec::Executor* executor, Diagnos
 
 const std::string& Dataset::path() const { return impl_->path; }
 
-std::vector<expr::ColumnInfo> Dataset::columns() const {
-  std::vector<expr::ColumnInfo> out;
+std::vector<ColumnInfo> Dataset::columns() const {
+  std::vector<ColumnInfo> out;
   if (impl_->parquet) {
     for (const auto& d : impl_->parquet->schema()) out.push_back({d.name, numeric(d.value_type)});
   } else {
@@ -107,7 +107,7 @@ namespace {
 
 // Points entry k of `view` at column `c` (nullptr: not read), converting a column
 // that is not DOUBLE.
-void point_at(BatchView& view, std::size_t k, const io::Column* c) {
+void point_at(BatchView& view, std::size_t k, const Column* c) {
   const std::size_t rows = view.rows;
   if (c == nullptr) {
     view.values[k] = nullptr;
@@ -127,7 +127,7 @@ void point_at(BatchView& view, std::size_t k, const io::Column* c) {
   std::visit(
       [&](const auto& v) {
         using V = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<V, io::StringVector>) {
+        if constexpr (std::is_same_v<V, StringVector>) {
           std::fill(out.begin(), out.end(), std::numeric_limits<double>::quiet_NaN());
         } else {
           for (std::size_t i = 0; i < rows; ++i) out[i] = static_cast<double>(v[i]);
@@ -147,9 +147,9 @@ void point_at(BatchView& view, std::size_t k, const io::Column* c) {
 std::vector<std::size_t> Dataset::resolve(const std::vector<std::string>& names) const {
   if (impl_->parquet) return impl_->parquet->resolve(names);
   std::vector<std::size_t> out;
-  const io::Table& t = *impl_->csv;
+  const Table& t = *impl_->csv;
   for (const std::string& n : names) {
-    const io::Column* c = t.find(n);
+    const Column* c = t.find(n);
     if (c == nullptr) throw std::logic_error(fmt::format("column '{}' not in the CSV", n));
     out.push_back(static_cast<std::size_t>(c - t.columns.data()));
   }
@@ -172,9 +172,9 @@ void Dataset::begin_view(std::size_t b, std::size_t columns, BatchView& view) co
 void Dataset::read_column(std::size_t b, std::size_t column, std::size_t k, BatchView& view,
                           std::size_t worker) const {
   if (impl_->parquet) {
-    if (impl_->parquet->schema()[column].value_type == io::ValueType::float64) {
+    if (impl_->parquet->schema()[column].value_type == ValueType::float64) {
       // Straight into the view's buffer, NaN already in NULL rows.
-      io::parquet::DoubleChunk& chunk = view.doubles[k];
+      parquet::DoubleChunk& chunk = view.doubles[k];
       impl_->parquet->read_double_chunk(b, column, chunk, worker);
       view.values[k] = chunk.values();
       view.validity[k] = chunk.validity().empty() ? nullptr : chunk.validity().data();
@@ -187,39 +187,39 @@ void Dataset::read_column(std::size_t b, std::size_t column, std::size_t k, Batc
   }
 }
 
-std::vector<std::optional<expr::ValueRange>> Dataset::column_ranges(std::size_t b,
+std::vector<std::optional<ChunkRange>> Dataset::column_ranges(std::size_t b,
                                                                    const std::vector<std::string>& names) const {
-  std::vector<std::optional<expr::ValueRange>> out(names.size());
+  std::vector<std::optional<ChunkRange>> out(names.size());
   if (!impl_->parquet) return out;
-  const io::parquet::ParquetReader& r = *impl_->parquet;
+  const parquet::ParquetReader& r = *impl_->parquet;
   for (std::size_t c = 0; c < names.size(); ++c) {
     const auto col = r.column_index(names[c]);
     if (!col) continue;
-    const io::ColumnDescriptor& d = r.schema()[*col];
-    const io::parquet::ChunkStatistics& st = r.chunk(b, *col).statistics;
+    const ColumnDescriptor& d = r.schema()[*col];
+    const parquet::ChunkStatistics& st = r.chunk(b, *col).statistics;
     if (!st.null_count || *st.null_count != 0) continue;
-    const bool floating = d.value_type == io::ValueType::float64 || d.value_type == io::ValueType::float32;
+    const bool floating = d.value_type == ValueType::float64 || d.value_type == ValueType::float32;
     if (floating && !impl_->float_statistics_nan_free) continue;
     // Unsigned 64-bit statistics are stored bits in unsigned order: not used.
-    const bool unsigned64 = d.physical == io::PhysicalType::int64 &&
-                            (d.converted == io::ConvertedType::uint_64 ||
-                             (d.logical.kind == io::LogicalType::Kind::integer && !d.logical.is_signed));
+    const bool unsigned64 = d.physical == PhysicalType::int64 &&
+                            (d.converted == ConvertedType::uint_64 ||
+                             (d.logical.kind == LogicalType::Kind::integer && !d.logical.is_signed));
     if (unsigned64) continue;
     const auto lo = stat_as_double(st.min), hi = stat_as_double(st.max);
     if (!lo || !hi || std::isnan(*lo) || std::isnan(*hi) || *lo > *hi) continue;
-    out[c] = expr::ValueRange{*lo, *hi, false};
+    out[c] = ChunkRange{*lo, *hi};
   }
   return out;
 }
 
 std::optional<std::pair<double, double>> Dataset::value_bounds(const std::string& name) const {
   if (!impl_->parquet) return std::nullopt;
-  const io::parquet::ParquetReader& r = *impl_->parquet;
+  const parquet::ParquetReader& r = *impl_->parquet;
   const auto col = r.column_index(name);
   if (!col || r.num_row_groups() == 0) return std::nullopt;
   double lo = std::numeric_limits<double>::infinity(), hi = -lo;
   for (std::size_t b = 0; b < r.num_row_groups(); ++b) {
-    const io::parquet::ChunkStatistics& st = r.chunk(b, *col).statistics;
+    const parquet::ChunkStatistics& st = r.chunk(b, *col).statistics;
     const auto mn = stat_as_double(st.min), mx = stat_as_double(st.max);
     if (!mn || !mx || std::isnan(*mn) || std::isnan(*mx)) return std::nullopt;
     lo = std::min(lo, *mn);
@@ -236,7 +236,7 @@ DoubleBatch Dataset::read(std::size_t b, const std::vector<std::string>& names) 
   begin_view(b, names.size(), v);
   const std::vector<std::size_t> idx = resolve(names);
   if (impl_->parquet) {
-    std::vector<io::Table> tables(1);
+    std::vector<Table> tables(1);
     impl_->parquet->read_row_groups(b, 1, idx, tables);
     for (std::size_t k = 0; k < names.size(); ++k) {
       v.storage[k] = std::move(tables[0].columns[k]);
@@ -255,4 +255,4 @@ DoubleBatch Dataset::read(std::size_t b, const std::vector<std::string>& names) 
   return out;
 }
 
-}  // namespace mountscreen::screen
+}  // namespace mountscreen::io

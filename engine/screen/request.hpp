@@ -1,0 +1,45 @@
+// The one entry point of a screening run (`screen`, `compare`): a Request carries every
+// choice the run makes, so the CLI, the benchmarks and the Python module run the same
+// steps: load and bind the rule files against the dataset, check they share a metric,
+// evaluate them in one pass, derive the thresholds and the report.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "engine/exec/executor.hpp"
+#include "engine/io/dataset.hpp"
+#include "engine/screen/screening.hpp"
+
+namespace mountscreen::screen {
+
+struct Request {
+  std::vector<RuleSource> rules;  // one (screen) or several sharing a metric (compare)
+  // The limit threshold: `limit` (in the metric's unit), else the `percentile` of the
+  // metric over the setups `limit_from` includes, else over those the first rule set
+  // includes.
+  std::optional<double> limit;
+  std::optional<RuleSource> limit_from;
+  double percentile = 95.0;
+  // Every row's metric and flags in Result::run.rows (the HTML report, --explain);
+  // without them the figures are the same and memory stays bounded.
+  bool keep_rows = false;
+  bool per_row_detail = false;         // ids and first failing requirement per row (--explain)
+  exec::Executor* executor = nullptr;  // not owned; null: the caller's thread only
+};
+
+struct Result {
+  std::vector<expr::RuleSet> sets;         // as loaded, in the Request's order
+  std::optional<expr::RuleSet> reference;  // limit_from's, when given
+  ScreenRun run;
+
+  // The rule sets as the report and --explain writers take them (valid while `sets` lives).
+  [[nodiscard]] std::vector<const expr::RuleSet*> set_pointers() const;
+};
+
+// Throws InputError: every diagnostic of a rule file that does not parse or bind (with
+// its text), `metric-mismatch` for rule sets with different metrics, `no-rules` for
+// an empty Request.
+Result run(const Request& request, const io::Dataset& data);
+
+}  // namespace mountscreen::screen
