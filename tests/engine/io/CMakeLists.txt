@@ -2,6 +2,7 @@
 set(IO_TEST_LIBS mountscreen_io nlohmann_json::nlohmann_json)
 mountscreen_add_test(table_test SOURCES table_test.cpp LIBS ${IO_TEST_LIBS})
 mountscreen_add_test(summary_test SOURCES summary_test.cpp LIBS ${IO_TEST_LIBS})
+mountscreen_add_test(dataset_test SOURCES dataset_test.cpp LIBS ${IO_TEST_LIBS} mountscreen_test_support)
 mountscreen_add_test(atomic_file_test SOURCES atomic_file_test.cpp LIBS ${IO_TEST_LIBS} mountscreen_test_support)
 mountscreen_add_test(thrift_test SOURCES parquet/thrift_test.cpp LIBS ${IO_TEST_LIBS})
 mountscreen_add_test(metadata_test SOURCES parquet/metadata_test.cpp LIBS ${IO_TEST_LIBS})
