@@ -37,6 +37,7 @@ const lit = (s) => `'${s.replace(/'/g, "''")}'`;
 const instance = await DuckDBInstance.create(':memory:', { threads });
 const conn = await instance.connect();
 const rows = Number((await conn.runAndReadAll(`SELECT num_rows FROM parquet_file_metadata(${lit(file)})`)).getRowObjectsJS()[0].num_rows);
+const columns = Number((await conn.runAndReadAll(`SELECT count(*) AS n FROM parquet_schema(${lit(file)}) WHERE num_children IS NULL`)).getRowObjectsJS()[0].n);
 const cond = 'EA_CG_z <= 1250*Gamma_5_1_5 + 95.7';
 const sql = `SELECT count(*) FILTER (WHERE ${cond}) AS n FROM read_parquet(${lit(file)})`;
 // Two more DuckDB queries, for scale only (the target is the bare count above): the
@@ -119,6 +120,6 @@ if (report.n_included !== count || Math.abs(q95 - report.limit.value) > 1e-12 * 
   process.stderr.write(`MISMATCH: screen includes ${report.n_included}, DuckDB counts ${count}\n`);
   process.exit(1);
 }
-process.stdout.write(JSON.stringify({ rows, threads: Number(threads), loadavg: os.loadavg(), spawn_true_ms: spawnMs, ours_ms: ours, duck_ms: duck, ours_cpu_ms: oursCpu, duck_cpu_ms: duckCpu,
+process.stdout.write(JSON.stringify({ rows, columns, threads: Number(threads), loadavg: os.loadavg(), spawn_true_ms: spawnMs, ours_ms: ours, duck_ms: duck, ours_cpu_ms: oursCpu, duck_cpu_ms: duckCpu,
   duck_three_ms: duckThree, duck_limit_ms: duckLimit, inproc_ms: inproc, inproc_cpu_ms: inprocCpu,
   n_included: count, limit: report.limit.value, switch_over: report.switch_over.value }) + '\n');

@@ -7,20 +7,22 @@
 # faster). Ours is timed twice: the whole process, and in process (bench/screen_server:
 # the same screen as a call in a process started once, as DuckDB's instance is). Then
 # the evaluator alone (evaluator_bench, in-memory columns).
-#   bench/screen_vs_duckdb.sh [ROWS]     (default 1000000)
+#   bench/screen_vs_duckdb.sh [ROWS] [narrow]     (default 1000000; `narrow`: the file
+#   holds only the 4 columns of the rule and id, for 20,000,000 rows and more)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rows="${1:-1000000}"
+shape="${2:-}"
 threads="$(nproc)"
 repeat="${REPEAT:-5}"
 bash scripts/install-npm.sh
 cmake --preset release >/dev/null
 cmake --build --preset release --target screen screen_server evaluator_bench >/dev/null
 mkdir -p build/bench-data
-file="build/bench-data/mc_${rows}.parquet"
+file="build/bench-data/mc_${rows}${shape:+_$shape}.parquet"
 if [ ! -f "$file" ]; then
   echo "making $file ..." >&2
-  node bench/make-mc-like.mjs "$file" "$rows" >&2
+  node bench/make-mc-like.mjs "$file" "$rows" - $shape >&2
 fi
 echo "load average: $(cut -d' ' -f1-3 /proc/loadavg)"
 out=build/bench-data/screen_vs_duckdb.json
@@ -31,7 +33,7 @@ const best = (v) => Math.min(...v);
 const median = (v) => { const s = [...v].sort((a, b) => a - b); return s.length % 2 ? s[(s.length - 1) / 2] : (s[s.length / 2 - 1] + s[s.length / 2]) / 2; };
 const o = best(r.ours_ms), d = best(r.duck_ms);
 const rate = (ms) => (r.rows / (ms / 1000) / 1e6).toFixed(2);
-console.log(`${r.rows} rows x 219 columns, zstd; rule: EA_CG_z <= 1250*Gamma[5][1][5] + 95.7; DuckDB threads=${r.threads}; best of ${r.ours_ms.length}`);
+console.log(`${r.rows} rows x ${r.columns ?? "?"} columns, zstd; rule: EA_CG_z <= 1250*Gamma[5][1][5] + 95.7; DuckDB threads=${r.threads}; best of ${r.ours_ms.length}`);
 console.log(`screen (full report)   ${rate(o).padStart(7)} M rows/s (${o.toFixed(1)} ms, whole process)`);
 console.log(`DuckDB count(*) FILTER ${rate(d).padStart(7)} M rows/s (${d.toFixed(1)} ms)`);
 console.log(`ratio ours/DuckDB ${(d / o).toFixed(2)}   (included ${r.n_included} in both; limit ${r.limit}, switch-over ${r.switch_over})`);
