@@ -18,8 +18,10 @@
 #include "engine/cli/output_format.hpp"
 #include "engine/cli/screen_options.hpp"
 #include "engine/io/atomic_file.hpp"
+#include "engine/report/explain_table.hpp"
 #include "engine/report/report.hpp"
-#include "engine/screen/screening.hpp"
+#include "engine/report/screen_text.hpp"
+#include "engine/screen/request.hpp"
 #include "grammar/parser.hpp"
 
 namespace mountscreen::cli {
@@ -170,39 +172,23 @@ int run(const ScreenCliOptions& opt, bool compare, dist::Reducer& reducer) {
   const bool ranks = reducer.size() > 1;
   exec::Executor executor(opt.threads);
   Diagnostics warnings;
-  std::optional<screen::Dataset> dataset;
+  std::optional<io::Dataset> dataset;
   report::ReportOptions ro;
-  std::vector<expr::RuleSet> sets;
-  std::optional<expr::RuleSet> ref;
+  screen::Request request;
   // Bad input is bad on every rank alike: settled, so that rank 0 alone prints it.
   reducer.settled([&] {
     if (ranks) refuse_across_ranks(opt);
     if (!opt.explain.empty()) table_format(opt.explain, "--explain");  // before any work
-    dataset = screen::Dataset::open(opt.data, &executor, &warnings);
-    ro.scatter =
-        report::resolve_scatter(opt.scatter, *dataset);  // checked before any screening work
+    dataset = io::Dataset::open(opt.data, &executor, &warnings);
+    ro.scatter = report::resolve_scatter(opt.scatter, *dataset);  // before any screening work
     ro.max_points = opt.report_max_points;
     const auto overrides = parse_sets(opt.sets, opt.rule_files);
     for (std::size_t i = 0; i < opt.rule_files.size(); ++i) {
-      expr::BindOptions bo;
-      bo.overrides = overrides[i];
-      sets.push_back(screen::load_rules(opt.rule_files[i], *dataset, bo));
-    }
-    if (!opt.limit.limit_from.empty()) ref = screen::load_rules(opt.limit.limit_from, *dataset);
-    for (const auto& s : sets) {
-      if (s.metric != sets.front().metric) {
-        Diagnostic d;
-        d.code = "metric-mismatch";
-        d.span.file = s.path;
-        d.message = fmt::format("{} uses metric {}, {} uses {}", s.path, s.metric,
-                                sets.front().path, sets.front().metric);
-        d.hint = "rule sets compared together must share one metric";
-        throw InputError(d);
-      }
+      request.rules.push_back({opt.rule_files[i], std::nullopt, overrides[i]});
     }
   });
   if (reducer.rank() == 0) std::fputs(render_text(warnings).c_str(), stderr);
-  screen::Dataset& data = *dataset;
+  io::Dataset& data = *dataset;
   if (ranks) {
     // Each rank its own contiguous run of row groups.
     const dist::Range mine =
@@ -210,29 +196,28 @@ int run(const ScreenCliOptions& opt, bool compare, dist::Reducer& reducer) {
                          static_cast<std::uint64_t>(reducer.rank()));
     data.restrict_batches(mine.begin, mine.end - mine.begin);
   }
-  screen::LimitSpec ls;
-  ls.value = opt.limit.limit;
-  ls.reference = ref ? &*ref : nullptr;
-  ls.percentile = opt.limit.percentile;
-  std::vector<const expr::RuleSet*> ptrs;
-  for (const auto& s : sets) ptrs.push_back(&s);
-  screen::ScreenOptions so;
-  so.per_row_detail = !opt.explain.empty();
-  so.executor = &executor;
-  so.keep_rows = !opt.explain.empty() || !opt.report.empty();  // both read every row
-  so.reducer = &reducer;
-  const screen::ScreenRun run = screen::run_screen(ptrs, data, ls, so);
+  request.reducer = &reducer;
+  request.limit = opt.limit.limit;
+  if (!opt.limit.limit_from.empty())
+    request.limit_from = screen::RuleSource{opt.limit.limit_from, {}, {}};
+  request.percentile = opt.limit.percentile;
+  request.per_row_detail = !opt.explain.empty();
+  request.keep_rows = !opt.explain.empty() || !opt.report.empty();  // both read every row
+  request.executor = &executor;
+  const screen::Result result = screen::run(request, data);
+  const screen::ScreenRun& run = result.run;
+  const std::vector<const expr::RuleSet*> ptrs = result.set_pointers();
   if (reducer.rank() != 0) return kExitOk;
-  if (!opt.explain.empty()) screen::write_explain(opt.explain, ptrs, run, data);
+  if (!opt.explain.empty()) report::write_explain(opt.explain, ptrs, run, data);
   if (!opt.report.empty()) {
     ro.program_version = MOUNTSCREEN_VERSION;
     io::write_file_atomically(opt.report, report::render_html(run, ptrs, data, ro));
   }
   std::string text;
   if (opt.format == "json")
-    text = screen::render_json(run.report);
+    text = report::render_json(run.report);
   else
-    text = compare ? screen::render_compare_text(run.report) : screen::render_text(run.report);
+    text = compare ? report::render_compare_text(run.report) : report::render_text(run.report);
   std::fputs(text.c_str(), stdout);
   return kExitOk;
 }

@@ -12,6 +12,7 @@ add_library(mountscreen_io
   summary.cpp
   atomic_file.cpp
   manifest.cpp
+  dataset.cpp
   parquet/thrift.cpp
   parquet/metadata.cpp
   parquet/footer.cpp
