@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <memory>
@@ -102,6 +103,26 @@ int report_error(mountscreen::dist::Reducer& reducer, bool distributed, const st
   return status;
 }
 
+// With MOUNTSCREEN_MPI_TRAFFIC set in the environment, rank 0 prints to stderr what the
+// run's collectives moved, over all ranks (docs/scaling.md measures the model with it):
+// one JSON line. Collective; only after a distributed command that ended without error.
+void report_traffic(mountscreen::dist::Reducer& reducer) {
+  if (std::getenv("MOUNTSCREEN_MPI_TRAFFIC") == nullptr) return;
+  const mountscreen::dist::Traffic t = reducer.traffic();  // before the sum below
+  std::vector<std::uint64_t> sum{t.collectives, t.bytes_sent, t.bytes_received};
+  reducer.sum(sum);
+  std::vector<double> most{static_cast<double>(t.bytes_sent),
+                           static_cast<double>(t.bytes_received)};
+  reducer.max(most);
+  if (reducer.rank() != 0) return;
+  fmt::print(
+      stderr,
+      "{{\"ranks\": {}, \"collectives_per_rank\": {}, \"bytes_sent\": {}, \"bytes_received\": {}, "
+      "\"most_sent_by_a_rank\": {:.0f}, \"most_received_by_a_rank\": {:.0f}}}\n",
+      reducer.size(), sum[0] / static_cast<std::uint64_t>(reducer.size()), sum[1], sum[2], most[0],
+      most[1]);
+}
+
 int run_program(int argc, char** argv, mountscreen::dist::Reducer& reducer) {
   using namespace mountscreen;
   CLI::App app{"screen: requirement screening for powertrain mount setups (mountscreen)"};
@@ -159,7 +180,9 @@ int run_program(int argc, char** argv, mountscreen::dist::Reducer& reducer) {
     std::signal(sig, on_terminating_signal);
   }
   try {
-    return dispatch.run ? dispatch.run() : cli::kExitBadInput;
+    const int status = dispatch.run ? dispatch.run() : cli::kExitBadInput;
+    if (distributed) report_traffic(reducer);
+    return status;
   } catch (const InputError& e) {
     return report_error(reducer, distributed, render_text(e.diagnostics(), e.source_text()),
                         cli::kExitBadInput);

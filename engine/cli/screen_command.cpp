@@ -18,6 +18,7 @@
 #include "engine/cli/output_format.hpp"
 #include "engine/cli/screen_options.hpp"
 #include "engine/io/atomic_file.hpp"
+#include "engine/io/manifest.hpp"
 #include "engine/report/explain_table.hpp"
 #include "engine/report/report.hpp"
 #include "engine/report/screen_text.hpp"
@@ -167,6 +168,21 @@ void refuse_across_ranks(const ScreenCliOptions& opt) {
   throw InputError(d);
 }
 
+// A rank's share of a partitioned dataset with at least as many parts as ranks: its
+// own contiguous run of parts, whose footers alone it reads (docs/scaling.md). None
+// for one rank, a file, or fewer parts than ranks (then its run of row groups).
+std::optional<std::pair<std::size_t, std::size_t>> rank_parts(const std::string& data,
+                                                              const dist::Reducer& reducer) {
+  std::error_code ec;
+  if (reducer.size() == 1 || !std::filesystem::is_directory(data, ec)) return std::nullopt;
+  const std::optional<io::Manifest> m = io::read_manifest(data);
+  const auto ranks = static_cast<std::uint64_t>(reducer.size());
+  if (!m || m->parts.size() < ranks) return std::nullopt;
+  const dist::Range r =
+      dist::part_range(m->parts.size(), ranks, static_cast<std::uint64_t>(reducer.rank()));
+  return std::pair{static_cast<std::size_t>(r.begin), static_cast<std::size_t>(r.end)};
+}
+
 int run(const ScreenCliOptions& opt, bool compare, dist::Reducer& reducer) {
   if (reducer.size() == 1 && is_setup_file(opt.data)) return run_one_setup(opt);
   const bool ranks = reducer.size() > 1;
@@ -179,7 +195,7 @@ int run(const ScreenCliOptions& opt, bool compare, dist::Reducer& reducer) {
   reducer.settled([&] {
     if (ranks) refuse_across_ranks(opt);
     if (!opt.explain.empty()) table_format(opt.explain, "--explain");  // before any work
-    dataset = io::Dataset::open(opt.data, &executor, &warnings);
+    dataset = io::Dataset::open(opt.data, &executor, &warnings, rank_parts(opt.data, reducer));
     ro.scatter = report::resolve_scatter(opt.scatter, *dataset);  // before any screening work
     ro.max_points = opt.report_max_points;
     const auto overrides = parse_sets(opt.sets, opt.rule_files);
@@ -189,7 +205,7 @@ int run(const ScreenCliOptions& opt, bool compare, dist::Reducer& reducer) {
   });
   if (reducer.rank() == 0) std::fputs(render_text(warnings).c_str(), stderr);
   io::Dataset& data = *dataset;
-  if (ranks) {
+  if (ranks && !rank_parts(opt.data, reducer)) {
     // Each rank its own contiguous run of row groups.
     const dist::Range mine =
         dist::part_range(data.num_batches(), static_cast<std::uint64_t>(reducer.size()),

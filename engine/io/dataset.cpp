@@ -45,7 +45,8 @@ Dataset::Dataset(Dataset&&) noexcept = default;
 Dataset& Dataset::operator=(Dataset&&) noexcept = default;
 Dataset::~Dataset() = default;
 
-Dataset Dataset::open(const std::string& path, exec::Executor* executor, Diagnostics* warnings) {
+Dataset Dataset::open(const std::string& path, exec::Executor* executor, Diagnostics* warnings,
+                      std::optional<std::pair<std::size_t, std::size_t>> parts) {
   auto impl = std::make_unique<Impl>();
   impl->path = path;
   if (csv::looks_like_csv(path)) {
@@ -57,6 +58,7 @@ Dataset Dataset::open(const std::string& path, exec::Executor* executor, Diagnos
     // threads; the values do not depend on their count.
     parquet::ReaderOptions options;
     options.executor = executor;
+    options.parts = parts;
     impl->parquet = parquet::ParquetReader::open(path, options);
     impl->rows = impl->parquet->num_rows();
     for (const auto& e : impl->parquet->key_value_metadata()) {

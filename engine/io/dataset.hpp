@@ -54,9 +54,11 @@ class Dataset {
   // Throws InputError (parquet-*, csv-*) for unreadable input. `executor` (not owned,
   // null: the caller's thread only) decodes read()'s columns side by side; it must
   // outlive the dataset. A CSV file's warnings (Excel error cells read as NULL) go to
-  // `warnings` (not owned; null: dropped).
+  // `warnings` (not owned; null: dropped). `parts`: of a directory with a manifest,
+  // only those parts (parquet::ReaderOptions::parts).
   static Dataset open(const std::string& path, exec::Executor* executor = nullptr,
-                      Diagnostics* warnings = nullptr);
+                      Diagnostics* warnings = nullptr,
+                      std::optional<std::pair<std::size_t, std::size_t>> parts = std::nullopt);
   Dataset(Dataset&&) noexcept;
   Dataset& operator=(Dataset&&) noexcept;
   ~Dataset();

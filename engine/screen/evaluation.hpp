@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -101,6 +102,10 @@ struct EvaluateOptions {
   // which must then share one scale (any scale is exact; one from the first batch
   // merely spreads the values better).
   bool scale_without_data = false;
+  // Per rule set, the bounds of its metric to scale the bins by instead of the file's
+  // statistics (empty: the file's): a rank that opened only its own parts passes
+  // those of the whole dataset, so that every rank's bins share one scale.
+  std::vector<std::optional<std::pair<double, double>>> metric_bounds;
 };
 
 std::vector<RuleSetRows> evaluate(const std::vector<const expr::RuleSet*>& rule_sets,

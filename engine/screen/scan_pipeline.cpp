@@ -278,8 +278,10 @@ void ScanPipeline::make_workers() {
 // the first batch read sets it (batch_decoded).
 void ScanPipeline::set_scale_from_file() {
   std::vector<BinScale> scales;
-  for (const std::size_t c : plan_.metric_column) {
-    const auto b = data_.value_bounds(plan_.names[c]);
+  for (std::size_t r = 0; r < plan_.metric_column.size(); ++r) {
+    const auto b = options_.metric_bounds.empty()
+                       ? data_.value_bounds(plan_.names[plan_.metric_column[r]])
+                       : options_.metric_bounds.at(r);
     if (!b && !options_.scale_without_data) return;
     scales.push_back(b ? BinScale::covering(b->first, b->second) : BinScale{});
   }

@@ -102,12 +102,20 @@ std::vector<std::vector<KeyRange>> threshold_ranges(const std::vector<MetricBins
 
 // Reads the valid rows of `bins` of one rule set's metric again (a scan keeping only
 // those), for the bins the first scan did not gather.
+// `scale` is the first scan's, whose bins these are: its scale_without_data and the
+// rule set's metric_bounds.
 Regather regather_bins(const expr::RuleSet& set, const io::Dataset& data,
-                       const ScreenOptions& options) {
+                       const ScreenOptions& options, const EvaluateOptions& scale,
+                       std::size_t index) {
   if (options.keep_rows || options.per_row_detail) return {};
-  return [&set, &data, executor = options.executor](const std::vector<std::size_t>& bins) {
+  std::vector<std::optional<std::pair<double, double>>> bounds;
+  if (!scale.metric_bounds.empty()) bounds.push_back(scale.metric_bounds.at(index));
+  return [&set, &data, executor = options.executor, without_data = scale.scale_without_data,
+          bounds](const std::vector<std::size_t>& bins) {
     EvaluateOptions eo;
     eo.executor = executor;
+    eo.scale_without_data = without_data;
+    eo.metric_bounds = bounds;
     eo.metric_bins = true;
     eo.keep_rows = false;
     eo.gather = [&](const std::vector<MetricBins>& first) {
@@ -118,6 +126,32 @@ Regather regather_bins(const expr::RuleSet& set, const io::Dataset& data,
     std::vector<RuleSetRows> again = evaluate({&set}, data, eo);
     return std::move(again.front().gathered);
   };
+}
+
+// Per rule set, the bounds of its metric over every rank's data from each rank's file
+// statistics (none when a rank has none): the same on every rank. Collective.
+std::vector<std::optional<std::pair<double, double>>> metric_bounds_of_all(
+    const std::vector<const expr::RuleSet*>& sets, const io::Dataset& data,
+    dist::Reducer& reducer) {
+  std::vector<double> lo, hi;
+  std::vector<std::uint64_t> missing;
+  for (const expr::RuleSet* rs : sets) {
+    const auto b = data.value_bounds(rs->columns.at(static_cast<std::size_t>(rs->metric_slot)));
+    lo.push_back(b ? b->first : 0.0);
+    hi.push_back(b ? b->second : 0.0);
+    missing.push_back(b ? 0 : 1);
+  }
+  reducer.min(lo);
+  reducer.max(hi);
+  reducer.sum(missing);
+  std::vector<std::optional<std::pair<double, double>>> out;
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    if (missing[i] == 0)
+      out.emplace_back(std::pair{lo[i], hi[i]});
+    else
+      out.emplace_back(std::nullopt);
+  }
+  return out;
 }
 
 // Sums every rank's counts into `rows` and `scan`: rows, requirement counts, metric
@@ -173,6 +207,7 @@ ScreenRun screen_pass(const std::vector<const expr::RuleSet*>& sets, const io::D
   const bool ranks = reducer != nullptr && reducer->size() > 1;
   if (ranks && eo.keep_rows) throw std::logic_error("run_screen: rows are not kept across ranks");
   eo.scale_without_data = ranks;
+  if (ranks) eo.metric_bounds = metric_bounds_of_all(all, data, *reducer);
   std::vector<RuleSetRows> rows;
   if (reducer != nullptr) {
     reducer->settled([&] { rows = evaluate(all, data, eo); });
@@ -185,7 +220,8 @@ ScreenRun screen_pass(const std::vector<const expr::RuleSet*>& sets, const io::D
   // announced first, so each rule set's rows are passed over once for all of them.
   std::vector<BinnedMetric> binned;
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    binned.emplace_back(rows[i], options.executor, regather_bins(*all[i], data, options), reducer);
+    binned.emplace_back(rows[i], options.executor, regather_bins(*all[i], data, options, eo, i),
+                        reducer);
   }
   BinnedMetric* limit_from = nullptr;  // whose included values the limit is a percentile of
   if (!limit.value) limit_from = limit.reference != nullptr ? &binned.back() : &binned.front();

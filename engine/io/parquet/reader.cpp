@@ -853,9 +853,8 @@ Column ChunkDecoder::decode(Column reuse) {
         // writers emit anyway (runs without value bytes) says nothing, and is skipped.
         const auto n = static_cast<std::size_t>(h.num_values);
         const bool compressed = h.is_compressed && meta_.codec != 0;
-        const auto levels =
-            body.subspan(static_cast<std::size_t>(h.repetition_levels_byte_length),
-                         static_cast<std::size_t>(h.definition_levels_byte_length));
+        const auto levels = body.subspan(static_cast<std::size_t>(h.repetition_levels_byte_length),
+                                         static_cast<std::size_t>(h.definition_levels_byte_length));
         std::span<const std::uint8_t> values = body.subspan(lv);
         if (compressed) values = decompress_to(values, usize - lv);
         data_page(values, levels, false, n, h.encoding);
@@ -962,7 +961,19 @@ ParquetReader ParquetReader::open(const std::string& path, ReaderOptions options
     std::sort(names.begin(), names.end());
     // With a manifest, exactly the parts it lists, in its order (manifest.hpp).
     const std::optional<Manifest> manifest = read_manifest(path);
-    if (manifest) names = check_parts(path, *manifest, names);
+    std::size_t first_part = 0;
+    if (manifest) {
+      names = check_parts(path, *manifest, names);
+      if (options.parts) {
+        const auto [first, last] = *options.parts;
+        if (first > last || last > names.size()) {
+          throw std::out_of_range("ParquetReader::open: parts past the manifest's");
+        }
+        names = std::vector<std::string>(names.begin() + static_cast<std::ptrdiff_t>(first),
+                                         names.begin() + static_cast<std::ptrdiff_t>(last));
+        first_part = first;
+      }
+    }
     if (names.empty()) {
       fail("parquet-empty-directory", path, std::nullopt,
            "the directory holds no '*.parquet' part files");
@@ -971,7 +982,7 @@ ParquetReader ParquetReader::open(const std::string& path, ReaderOptions options
       const std::int64_t before = impl->num_rows;
       impl->add_part(std::make_shared<FileSource>(names[k]));
       if (manifest) {
-        const ManifestPart& part = manifest->parts[k];
+        const ManifestPart& part = manifest->parts[first_part + k];
         if (static_cast<std::uint64_t>(impl->num_rows - before) != part.end - part.begin) {
           fail("dataset-part-changed", names[k], std::nullopt,
                fmt::format("part '{}' holds {} rows, not the {} that the manifest lists", part.file,

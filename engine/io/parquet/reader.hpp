@@ -33,7 +33,6 @@
 #include <vector>
 
 #include "engine/exec/executor.hpp"
-#include "engine/exec/executor.hpp"
 #include "engine/io/table.hpp"
 
 namespace mountscreen::io::parquet {
@@ -46,6 +45,12 @@ struct ReaderOptions {
   // Decodes the column chunks of read_row_groups side by side on its threads; null:
   // only on the caller's. Not owned: it must outlive the reader.
   exec::Executor* executor = nullptr;
+  // For a directory with a manifest: open only its parts [first, second) (0-based, in
+  // the manifest's order), e.g. one rank's share. The whole directory is still
+  // checked against the manifest (every listed part present and of its size; only
+  // the opened parts' footers are read). Ignored for a file or a directory without
+  // a manifest.
+  std::optional<std::pair<std::size_t, std::size_t>> parts = std::nullopt;
 };
 
 // One statistic value: bool, int64 (INT32/INT64; UINT_* as stored bits), double
