@@ -1,14 +1,17 @@
 // `screen inspect DATA [--json]`: what a dataset holds — schema, rows, row groups,
 // codecs and encodings, a per-column summary and the key-value metadata. With
-// --json, exactly the `summary_format: 1` object (docs/parquet.md).
+// --json, exactly the `summary_format: 1` object (docs/parquet.md). A partitioned
+// dataset's parts are checked against its manifest's CRC-32s (every byte read).
 #include <fmt/core.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "engine/cli/commands.hpp"
 #include "engine/io/csv/csv_reader.hpp"
+#include "engine/io/manifest.hpp"
 #include "engine/io/parquet/reader.hpp"
 #include "engine/io/summary.hpp"
 
@@ -46,7 +49,19 @@ void add_inspect_command(CLI::App& app, Dispatch& dispatch) {
         ro.executor = &executor;
         s = io::summarize(io::parquet::ParquetReader::open(opts->data, ro));
       }
-      const std::string out = opts->json ? io::to_json(s) : io::to_text(s);
+      std::string out = opts->json ? io::to_json(s) : io::to_text(s);
+      std::error_code ec;
+      if (std::filesystem::is_directory(opts->data, ec)) {
+        // A partitioned dataset's parts against its manifest, every byte.
+        if (const std::optional<io::Manifest> m = io::read_manifest(opts->data)) {
+          io::verify_checksums(opts->data, *m);
+          if (!opts->json) {
+            out += fmt::format(
+                "\nmanifest:    {} parts, rows [{}, {}), every part's CRC-32 verified\n",
+                m->parts.size(), m->begin, m->end);
+          }
+        }
+      }
       std::fwrite(out.data(), 1, out.size(), stdout);
       return kExitOk;
     };

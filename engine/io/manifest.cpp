@@ -189,4 +189,18 @@ std::vector<std::string> check_parts(const std::string& dir, const Manifest& m,
   return paths;
 }
 
+void verify_checksums(const std::string& dir, const Manifest& m) {
+  for (const ManifestPart& p : m.parts) {
+    const std::string path = join(dir, p.file);
+    const auto [crc, bytes] = file_crc32(path);
+    if (crc != p.crc32 || bytes != p.bytes) {
+      bad_part("dataset-part-changed", path,
+               fmt::format("part '{}' has CRC-32 {}, not the {} that {} lists", p.file, crc,
+                           p.crc32, join(dir, kManifestName)),
+               "the part's bytes changed after the manifest was written (a damaged copy?): "
+               "restore it or generate the dataset again");
+    }
+  }
+}
+
 }  // namespace mountscreen::io

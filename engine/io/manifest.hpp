@@ -68,4 +68,9 @@ std::pair<std::string, std::uint64_t> file_crc32(const std::string& path);
 std::vector<std::string> check_parts(const std::string& dir, const Manifest& m,
                                      std::span<const std::string> found);
 
+// Reads every part of `m` in `dir` and compares its CRC-32 with the manifest's:
+// InputError dataset-part-changed naming the first part that differs. Reads every
+// byte (`screen inspect` does it; opening a dataset does not).
+void verify_checksums(const std::string& dir, const Manifest& m);
+
 }  // namespace mountscreen::io

@@ -107,6 +107,19 @@ TEST(Manifest, CheckPartsNamesTheFirstPartThatDoesNotMatch) {
   }
 }
 
+TEST(Manifest, VerifyChecksumsNamesAPartWhoseBytesChanged) {
+  const fixtures::TempDir tmp("manifest");
+  const std::string dir = tmp.path().string();
+  fixtures::write_text(dir, "part-00000.parquet", "12345");
+  fixtures::write_text(dir, "part-00001.parquet", "123");
+  Manifest m = two_parts();
+  m.parts[0].crc32 = "cbf53a1c";  // zlib.crc32(b"12345"), by Python
+  m.parts[1].crc32 = "884863d2";  // zlib.crc32(b"123")
+  verify_checksums(dir, m);
+  fixtures::write_text(dir, "part-00000.parquet", "12346");  // same size, another byte
+  EXPECT_EQ(code_of([&] { verify_checksums(dir, m); }), "dataset-part-changed");
+}
+
 TEST(Manifest, ReadManifestOfADirectoryWithoutOneIsNone) {
   const fixtures::TempDir tmp("manifest");
   EXPECT_FALSE(read_manifest(tmp.path().string()).has_value());
