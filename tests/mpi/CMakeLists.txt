@@ -16,5 +16,7 @@ foreach(case parts generate-1 generate-2 generate-3 screen-1 screen-2 screen-3 f
     COMMAND ${MOUNTSCREEN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/check-mpi.mjs $<TARGET_FILE:screen> ${MOUNTSCREEN_MPIRUN}
       ${CMAKE_CURRENT_BINARY_DIR}/out ${PROJECT_SOURCE_DIR} ${case})
   # Several ranks of 2 cores each: one case at a time.
-  set_tests_properties(mpi.${case} PROPERTIES LABELS mpi TIMEOUT 300 RUN_SERIAL TRUE)
+  # DuckDB comes from tests/interop/node_modules (the interop tests' fixture checks it).
+  set_tests_properties(mpi.${case} PROPERTIES LABELS mpi TIMEOUT 300 RUN_SERIAL TRUE
+    FIXTURES_REQUIRED interop_npm)
 endforeach()

@@ -131,6 +131,16 @@ if (which.startsWith('generate-') || which === 'parts') {
     problems.push(`expected one write-failed error naming part-00001.parquet, got:\n${r.stderr}`);
   }
   if (fs.existsSync(path.join(dir, 'manifest.json'))) problems.push('a manifest was written');
+  // Rank 1 fails at the end of its first part: rank 0, with parts 0, 2, 4, stops at its
+  // next chunk instead of writing its last part.
+  const early = path.join(work, 'early');
+  fs.mkdirSync(path.join(early, 'part-00001.parquet'), { recursive: true });
+  const r3 = run(2, [...genArgs, '--parts', '6', '-o', early]);
+  if (r3.status === 0 || (r3.stderr.match(/error\[/g) ?? []).length !== 1) {
+    problems.push(`a rank failing early: exit ${r3.status}, expected one error:\n${r3.stderr}`);
+  }
+  if (fs.existsSync(path.join(early, 'part-00004.parquet'))) problems.push('rank 0 went on to its last part after rank 1 failed');
+  if (fs.existsSync(path.join(early, 'manifest.json'))) problems.push('a manifest was written (early failure)');
   const blocker = path.join(work, 'a-file');
   fs.writeFileSync(blocker, 'x');
   const r2 = run(2, [...genArgs, '-o', path.join(blocker, 'parts')]);
