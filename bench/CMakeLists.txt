@@ -37,3 +37,7 @@ endif()
 # input discover_dump writes.
 add_executable(discover_dump discover_dump.cpp)
 target_link_libraries(discover_dump PRIVATE mountscreen_discover mountscreen_options)
+
+# The discovery kernels alone on in-memory columns (bench/discover_bench.cpp).
+add_executable(discover_bench discover_bench.cpp)
+target_link_libraries(discover_bench PRIVATE mountscreen_discover benchmark::benchmark mountscreen_options)

@@ -5,63 +5,157 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <utility>
 
 namespace mountscreen::discover {
 
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr std::size_t kGroup = 16;  // columns read per pass over the dataset
-constexpr std::size_t kAhead = 64;  // rows of prefetch ahead of a random read
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
-
-// Average ranks (1-based; ties share the mean of their ranks) per row, from the order.
-// Floats hold them exactly (k or k + 1/2 for k < 2^23).
-void average_ranks(const std::vector<double>& v, const std::vector<std::uint32_t>& order, std::vector<float>& r) {
-  for (std::size_t i = 0; i < order.size();) {
-    std::size_t j = i + 1;
-    while (j < order.size() && v[order[j]] == v[order[i]]) ++j;
-    const auto mean = static_cast<float>((static_cast<double>(i + 1) + static_cast<double>(j)) / 2.0);
-    for (std::size_t k = i; k < j; ++k) r[order[k]] = mean;
-    i = j;
+// One column's valid rows in the order of its values: the sorted items of
+// sort_positions (key << 32 | metric position). A run of equal keys holds equal values
+// unless the keys are not exact; such a run is put in exact order (by value, then
+// item) when it is reached, reading the values through the metric order's rows.
+class SortedColumn {
+ public:
+  SortedColumn(const std::vector<double>& values, const MetricOrder& ord, bool exact,
+               RankScratch& w)
+      : values_(values), ord_(ord), exact_(exact), w_(w), a_(w.items) {}
+  [[nodiscard]] std::size_t size() const { return a_.size(); }
+  [[nodiscard]] std::uint64_t item(std::size_t k) const { return a_[k]; }
+  [[nodiscard]] double value(std::size_t k) const { return values_[row(k)]; }
+  [[nodiscard]] std::uint32_t row(std::size_t k) const {
+    return ord_.row[static_cast<std::uint32_t>(a_[k])];
   }
-}
+  [[nodiscard]] const MetricOrder& order() const { return ord_; }
+  [[nodiscard]] bool exact() const { return exact_; }
 
-// Spearman's rho from the rows in the order of v (`order`, with `keys` the sorted radix
-// keys sort_rows left: equal values have equal keys, so a run is found without reading
-// v but where two keys tie) and the other variable's average ranks per row. Both rank
-// sets have the mean (rows + 1) / 2, so one pass gives the covariance.
-double rank_correlation(const std::vector<double>& v, const std::vector<std::uint32_t>& order,
-                        const std::vector<std::uint64_t>& keys, const std::vector<float>& other_ranks) {
-  const double mean = (static_cast<double>(order.size()) + 1.0) / 2.0;
+  // [begin, end) of the run of equal keys holding position k.
+  [[nodiscard]] std::pair<std::size_t, std::size_t> run_of(std::size_t k) const {
+    const std::uint64_t key = a_[k] >> 32;
+    std::size_t b = k, e = k + 1;
+    while (b > 0 && (a_[b - 1] >> 32) == key) --b;
+    while (e < a_.size() && (a_[e] >> 32) == key) ++e;
+    return {b, e};
+  }
+  // Puts the run [b, e) of equal keys in exact order; w.run then holds its values and
+  // items (when the keys are not exact). Ordering an ordered run again changes nothing.
+  void fix(std::size_t b, std::size_t e) {
+    auto& run = w_.run;
+    run.clear();
+    if (exact_ || e - b < 2) return;
+    bool mixed = false;
+    for (std::size_t k = b; k < e; ++k) {
+      run.emplace_back(value(k), a_[k]);
+      mixed = mixed || run.back().first != run.front().first;
+    }
+    if (!mixed) return;
+    std::sort(run.begin(), run.end(), [](const auto& x, const auto& y) {
+      return x.first < y.first || (x.first == y.first && x.second < y.second);
+    });
+    for (std::size_t k = b; k < e; ++k) a_[k] = run[k - b].second;
+  }
+  // The value at position b + k of the run fix(b, e) ordered last (keys not exact).
+  [[nodiscard]] double run_value(std::size_t k) const { return w_.run[k].first; }
+  void fix_at(std::size_t k) {
+    const auto [b, e] = run_of(k);
+    fix(b, e);
+  }
+
+ private:
+  const std::vector<double>& values_;
+  const MetricOrder& ord_;
+  bool exact_;
+  RankScratch& w_;
+  std::vector<std::uint64_t>& a_;
+};
+
+// What one pass over a sorted column gives: Spearman's sums and, for the included
+// positions [0, in_le) and [size - in_ge, size), the rows with metric position below
+// bt (acceptable at the switch-over threshold) and below bl (at the limit).
+struct PassSums {
   double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t i = 0; i < order.size();) {
-    std::size_t j = i + 1;
-    while (j < order.size() && (keys[j] >> 32) == (keys[i] >> 32) && v[order[j]] == v[order[i]]) ++j;
-    const double ra = (static_cast<double>(i + 1) + static_cast<double>(j)) / 2.0 - mean;
+  std::int64_t ok_le = 0, ok_ge = 0, okl_le = 0, okl_ge = 0;
+  [[nodiscard]] double rho() const {
+    return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : kNaN;
+  }
+};
+
+// Spearman's rho is Pearson's correlation of the average ranks of the column and of
+// the metric; both rank sets have the mean (rows + 1) / 2, so one pass gives the
+// covariance. Every rank and partial sum is a multiple of 1/4 far below 2^53, so the
+// sums within a run of ties are exact whatever the order of its rows.
+PassSums one_pass(SortedColumn& c, std::size_t in_le, std::size_t in_ge, std::int64_t bt,
+                  std::int64_t bl) {
+  PassSums s;
+  const std::size_t n = c.size();
+  const double mean = (static_cast<double>(n) + 1.0) / 2.0;
+  const std::size_t ge_from = n - in_ge;
+  const auto bt32 = static_cast<std::uint32_t>(bt), bl32 = static_cast<std::uint32_t>(bl);
+  const MetricOrder& ord = c.order();
+  std::int64_t ok_le = 0, ok_ge = 0, okl_le = 0, okl_ge = 0;
+  const auto count = [&](std::size_t k, std::uint32_t p) {
+    const std::int64_t g = p < bt32 ? 1 : 0, gl = p < bl32 ? 1 : 0;
+    const std::int64_t le = k < in_le ? 1 : 0, ge = k >= ge_from ? 1 : 0;
+    ok_le += le & g;
+    ok_ge += ge & g;
+    okl_le += le & gl;
+    okl_ge += ge & gl;
+  };
+  // A tie group [b, e) of equal values, in order.
+  const auto group = [&](std::size_t b, std::size_t e) {
+    const double ra = (static_cast<double>(b + 1) + static_cast<double>(e)) / 2.0 - mean;
     double rb_sum = 0, rb2 = 0;
-    for (std::size_t k = i; k < j; ++k) {
-      // other_ranks is read in v's order, at random: ask for it early.
-      if (k + kAhead < order.size()) __builtin_prefetch(&other_ranks[order[k + kAhead]]);
-      const double rb = static_cast<double>(other_ranks[order[k]]) - mean;
+    for (std::size_t k = b; k < e; ++k) {
+      const auto p = static_cast<std::uint32_t>(c.item(k));
+      const double rb = 0.5 * static_cast<double>(ord.twice_rank(p)) - mean;
       rb_sum += rb;
       rb2 += rb * rb;
+      count(k, p);
     }
-    sab += ra * rb_sum;
-    saa += ra * ra * static_cast<double>(j - i);
-    sbb += rb2;
-    i = j;
+    s.sab += ra * rb_sum;
+    s.saa += ra * ra * static_cast<double>(e - b);
+    s.sbb += rb2;
+  };
+  for (std::size_t i = 0; i < n;) {
+    if (i + 1 == n || (c.item(i + 1) >> 32) != (c.item(i) >> 32)) {  // a key of its own
+      group(i, i + 1);
+      ++i;
+      continue;
+    }
+    const auto [b, e] = c.run_of(i);
+    c.fix(b, e);
+    std::size_t g = b;
+    for (std::size_t k = b + 1; k <= e; ++k) {
+      // Exact keys: the run is one group.
+      if (k < e && (c.exact() || c.run_value(k - b) == c.run_value(g - b))) continue;
+      group(g, k);
+      g = k;
+    }
+    i = e;
   }
-  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : kNaN;
+  s.ok_le = ok_le;
+  s.ok_ge = ok_ge;
+  s.okl_le = okl_le;
+  s.okl_ge = okl_ge;
+  return s;
 }
 
-struct Scratch {
-  std::vector<std::uint64_t> a, b;
-  std::vector<std::uint32_t> order, metric_order;
-  std::vector<float> metric_ranks;
-};
+// The smallest and largest non-NaN value (lo > hi: none).
+std::pair<double, double> value_bounds(const std::vector<double>& values) {
+  double lo = kInf, hi = -kInf;
+  for (const double v : values) {
+    lo = v < lo ? v : lo;
+    hi = v > hi ? v : hi;
+  }
+  return {lo, hi};
+}
 
 // The better of two objective values (lower RPI; NaN is worst).
 bool better(double a, double b) { return !std::isnan(a) && (std::isnan(b) || a < b); }
@@ -92,6 +186,27 @@ bool same_figures(const RankEntry& a, const RankEntry& b) {
          std::abs(a.spearman - b.spearman) <= 1e-9;
 }
 
+// One column of every batch into `out` (NaN where NULL), through `view` on reader
+// `worker` (data.reserve_readers covers it).
+void read_whole_column(const screen::Dataset& data, std::size_t column, std::size_t worker,
+                       screen::BatchView& view, std::vector<double>& out) {
+  out.resize(static_cast<std::size_t>(data.num_rows()));
+  std::size_t at = 0;
+  for (std::size_t b = 0; b < data.num_batches(); ++b) {
+    data.begin_view(b, 1, view);
+    data.read_column(b, column, 0, view, worker);
+    const double* v = view.values[0];
+    const std::uint8_t* ok = view.validity[0];
+    double* dst = out.data() + at;
+    if (ok == nullptr) {
+      std::copy(v, v + view.rows, dst);
+    } else {
+      for (std::size_t i = 0; i < view.rows; ++i) dst[i] = ok[i] ? v[i] : kNaN;
+    }
+    at += view.rows;
+  }
+}
+
 }  // namespace
 
 std::string objective_name(Objective o) { return o == Objective::limit ? "limit" : "switch-over"; }
@@ -102,83 +217,104 @@ double RankEntry::objective(Objective o) const {
 }
 
 double spearman(const std::vector<double>& a, const std::vector<double>& b, const RowMask& mask) {
-  Scratch w;
-  sort_rows(a, b, mask, w.a, w.b, w.order);
-  sort_rows(b, a, mask, w.a, w.b, w.metric_order);
-  if (w.order.size() < 2) return kNaN;
-  w.metric_ranks.resize(a.size());
-  average_ranks(b, w.metric_order, w.metric_ranks);
-  sort_rows(a, b, mask, w.a, w.b, w.order);  // again: w.a holds a's sorted keys
-  return rank_correlation(a, w.order, w.a, w.metric_ranks);
+  RankScratch w;
+  MetricOrder ord;
+  order_metric(b, a, mask, ord, w.items, w.scratch);
+  if (ord.size() < 2) return kNaN;
+  const auto [lo, hi] = value_bounds(a);
+  const KeyMap keys(lo, hi);
+  sort_positions(a, ord, keys, w.items, w.scratch);
+  SortedColumn c(a, ord, keys.exact, w);
+  return one_pass(c, 0, 0, 0, 0).rho();
 }
 
-RankContext::RankContext(const std::vector<double>& metric_values, RowMask rows, std::int64_t n_included,
-                         double limit_threshold)
+RankContext::RankContext(const std::vector<double>& metric_values, RowMask rows,
+                         std::int64_t n_included, double limit_threshold)
     : metric(metric_values), mask(std::move(rows)), n(n_included), limit(limit_threshold) {
-  Scratch w;
-  sort_rows(metric, metric, mask, w.a, w.b, w.order);
-  valid = static_cast<std::int64_t>(w.order.size());
-  metric_ranks.assign(metric.size(), std::numeric_limits<float>::quiet_NaN());
-  average_ranks(metric, w.order, metric_ranks);
-  if (n >= 1 && n <= valid) switch_over = metric[w.order[static_cast<std::size_t>(n - 1)]];
+  std::vector<std::uint64_t> a, b;
+  order_metric(metric, metric, mask, order, a, b);
+  valid = static_cast<std::int64_t>(order.size());
+  if (n >= 1 && n <= valid) switch_over = metric[order.row[static_cast<std::size_t>(n - 1)]];
+  bt = order.count_at_most(metric, switch_over);
+  bl = order.count_at_most(metric, limit);
 }
 
-RankEntry rank_column(const std::string& name, const std::vector<double>& values, const RankContext& ctx,
-                      Objective objective, std::string* skipped) {
-  thread_local Scratch w;
+RankEntry rank_column(const std::string& name, const std::vector<double>& values,
+                      const RankContext& ctx, Objective objective, std::string* skipped) {
+  RankScratch w;
+  return rank_column(name, values, ctx, objective, skipped, w, std::nullopt);
+}
+
+RankEntry rank_column(const std::string& name, const std::vector<double>& values,
+                      const RankContext& ctx, Objective objective, std::string* skipped,
+                      RankScratch& w, std::optional<std::pair<double, double>> bounds) {
   RankEntry e;
   e.column = name;
-  sort_rows(values, ctx.metric, ctx.mask, w.a, w.b, w.order);
-  const auto valid = static_cast<std::int64_t>(w.order.size());
+  w.order.clear();
+  const auto [lo, hi] = bounds ? *bounds : value_bounds(values);
+  const KeyMap keys = lo <= hi ? KeyMap(lo, hi) : KeyMap(0.0, 0.0);  // lo > hi: no value to key
+  // The rows counted: the metric's valid rows, unless the column lacks a value in some
+  // of them; then the metric is ordered again over the rows where both have one.
+  SortStats st = sort_positions(values, ctx.order, keys, w.items, w.scratch);
+  const bool shared = st.missing == 0;
+  if (!shared) {
+    order_metric(ctx.metric, values, ctx.mask, w.local, w.items, w.scratch);
+    st = sort_positions(values, w.local, keys, w.items, w.scratch);
+  }
+  const MetricOrder& ord = shared ? ctx.order : w.local;
+  const auto valid = static_cast<std::int64_t>(ord.size());
   const std::int64_t n = ctx.n;
   if (valid < 2 || n < 1 || n >= valid) {
     *skipped = fmt::format("{} valid rows: cannot include {}", valid, n);
     return e;
   }
-  const auto at = [&](std::int64_t k) { return values[w.order[static_cast<std::size_t>(k)]]; };
-  if (at(0) == at(valid - 1)) {
+  if (st.lo == st.hi) {
     *skipped = "constant";
     return e;
   }
+  const double t_star =
+      shared ? ctx.switch_over : ctx.metric[ord.row[static_cast<std::size_t>(n - 1)]];
+  const std::int64_t bt = shared ? ctx.bt : ord.count_at_most(ctx.metric, t_star);
+  const std::int64_t bl = shared ? ctx.bl : ord.count_at_most(ctx.metric, ctx.limit);
+
+  SortedColumn c(values, ord, keys.exact, w);
+  const auto un = static_cast<std::size_t>(n), uvalid = static_cast<std::size_t>(valid);
   // The n-th smallest and the one after it (for <=), the n-th largest and the one
   // before it (for >=).
-  const double le_in = at(n - 1), le_out = at(n);
-  const double ge_in = at(valid - n), ge_out = at(valid - n - 1);
+  for (const std::size_t k : {un - 1, un, uvalid - un, uvalid - un - 1}) c.fix_at(k);
+  const double le_in = c.value(un - 1), le_out = c.value(un);
+  const double ge_in = c.value(uvalid - un), ge_out = c.value(uvalid - un - 1);
   const double t_le = le_in == le_out ? le_in : le_in + (le_out - le_in) / 2.0;
   const double t_ge = ge_in == ge_out ? ge_in : ge_out + (ge_in - ge_out) / 2.0;
-
-  // The switch-over threshold of the rows valid here: the shared one when they are the
-  // metric's valid rows, else their own order statistic.
-  const bool shared = valid == ctx.valid;
-  double t_star = ctx.switch_over;
-  const std::vector<float>* mranks = &ctx.metric_ranks;
-  if (!shared) {
-    sort_rows(ctx.metric, values, ctx.mask, w.a, w.b, w.metric_order);
-    t_star = ctx.metric[w.metric_order[static_cast<std::size_t>(n - 1)]];
-    w.metric_ranks.assign(values.size(), std::numeric_limits<float>::quiet_NaN());
-    average_ranks(ctx.metric, w.metric_order, w.metric_ranks);
-    mranks = &w.metric_ranks;
+  // The rows each includes: the n, and those after them that tie (each run of keys put
+  // in exact order as the count reaches it; a later run's values are all larger).
+  std::size_t in_le = un;
+  while (in_le < uvalid) {
+    const auto [b, end] = c.run_of(in_le);
+    c.fix(b, end);
+    while (in_le < end && c.value(in_le) <= t_le) ++in_le;
+    if (in_le < end) break;
   }
-  // One pass: the included and acceptable counts of both directions at both thresholds.
-  std::int64_t bt = 0, bl = 0, in_le = 0, in_ge = 0, ok_le = 0, ok_ge = 0, okl_le = 0, okl_ge = 0;
+  std::size_t in_ge = un;  // positions [valid - in_ge, valid)
+  while (in_ge < uvalid) {
+    const auto [b, end] = c.run_of(uvalid - 1 - in_ge);
+    c.fix(b, end);
+    while (uvalid - in_ge > b && c.value(uvalid - 1 - in_ge) >= t_ge) ++in_ge;
+    if (uvalid - in_ge > b) break;
+  }
+  const PassSums sums = one_pass(c, in_le, in_ge, bt, bl);
   const bool has_limit = !std::isnan(ctx.limit);
-  // In row order (sequential reads); the rows are those sort_rows kept.
-  const bool masked = !ctx.mask.empty();
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    const double m = ctx.metric[i], v = values[i];
-    if (std::isnan(m) || std::isnan(v) || (masked && !ctx.mask[i])) continue;
-    const std::int64_t good = m <= t_star ? 1 : 0, good_l = m <= ctx.limit ? 1 : 0;
-    const std::int64_t le = v <= t_le ? 1 : 0, ge = v >= t_ge ? 1 : 0;
-    bt += good;
-    bl += good_l;
-    in_le += le;
-    in_ge += ge;
-    ok_le += le & good;
-    ok_ge += ge & good;
-    okl_le += le & good_l;
-    okl_ge += ge & good_l;
-  }
-  auto figures = [&](bool is_le, std::int64_t included, std::int64_t ok, std::int64_t ok_l, double t) {
+  // The rows in the column's order, for the figures' rare slow paths.
+  const auto rows_in_order = [&]() -> const std::vector<std::uint32_t>& {
+    if (w.order.empty()) {
+      w.order.resize(uvalid);
+      for (std::size_t k = 0; k < uvalid; ++k) w.order[k] = c.row(k);
+    }
+    return w.order;
+  };
+
+  auto figures = [&](bool is_le, std::int64_t included, std::int64_t ok, std::int64_t ok_l,
+                     double t) {
     Figures f;
     f.counts.total = static_cast<std::int64_t>(values.size());
     f.counts.valid = valid;
@@ -189,7 +325,7 @@ RankEntry rank_column(const std::string& name, const std::vector<double>& values
       // A tie at the threshold took every row in: screen's own words for why.
       Scorer sc(ctx.metric);
       for (std::size_t i = 0; i < values.size(); ++i) sc.flags()[i] = 0;
-      for (const std::uint32_t i : w.order) {
+      for (const std::uint32_t i : rows_in_order()) {
         const bool in = is_le ? values[i] <= t : values[i] >= t;
         sc.flags()[i] = static_cast<std::uint8_t>(screen::kValid | (in ? screen::kIncluded : 0));
       }
@@ -200,11 +336,11 @@ RankEntry rank_column(const std::string& name, const std::vector<double>& values
     double so = t_star;
     if (included != n) {
       std::vector<double> m;
-      for (const std::uint32_t i : w.order) m.push_back(ctx.metric[i]);
+      for (const std::uint32_t i : rows_in_order()) m.push_back(ctx.metric[i]);
       std::nth_element(m.begin(), m.begin() + (included - 1), m.end());
       so = m[static_cast<std::size_t>(included - 1)];
       std::int64_t b = 0, o = 0;
-      for (const std::uint32_t i : w.order) {
+      for (const std::uint32_t i : rows_in_order()) {
         const bool in = is_le ? values[i] <= t : values[i] >= t;
         b += ctx.metric[i] <= so;
         o += in && ctx.metric[i] <= so;
@@ -221,13 +357,12 @@ RankEntry rank_column(const std::string& name, const std::vector<double>& values
   RankEntry le = e, ge = e;
   le.direction = "<=";
   le.threshold = t_le;
-  le.figures = figures(true, in_le, ok_le, okl_le, t_le);
+  le.figures = figures(true, static_cast<std::int64_t>(in_le), sums.ok_le, sums.okl_le, t_le);
   ge.direction = ">=";
   ge.threshold = t_ge;
-  ge.figures = figures(false, in_ge, ok_ge, okl_ge, t_ge);
+  ge.figures = figures(false, static_cast<std::int64_t>(in_ge), sums.ok_ge, sums.okl_ge, t_ge);
   RankEntry best = better(ge.objective(objective), le.objective(objective)) ? ge : le;
-  if (!shared) sort_rows(values, ctx.metric, ctx.mask, w.a, w.b, w.order);  // w.a: values' keys again
-  best.spearman = rank_correlation(values, w.order, w.a, *mranks);
+  best.spearman = sums.rho();
   return best;
 }
 
@@ -239,7 +374,8 @@ RankResult rank(const screen::Dataset& data, const RankRequest& request) {
   r.target.reference_flags.clear();  // not needed by the renderers
   r.objective = request.objective;
   const std::vector<std::string> names =
-      request.columns.empty() ? candidate_columns(data, request.target.metric, request.params) : request.columns;
+      request.columns.empty() ? candidate_columns(data, request.target.metric, request.params)
+                              : request.columns;
   std::vector<std::vector<double>> metric;
   read_columns(data, {request.target.metric}, metric);
   const RankContext ctx(metric[0], request.rows, request.target.n, request.target.limit);
@@ -247,18 +383,41 @@ RankResult rank(const screen::Dataset& data, const RankRequest& request) {
   struct Slot {
     RankEntry entry;
     std::string skipped;
+    std::exception_ptr error;
   };
   std::vector<Slot> slots(names.size());
-  for (std::size_t g0 = 0; g0 < names.size(); g0 += kGroup) {
-    const std::vector<std::string> group(names.begin() + static_cast<std::ptrdiff_t>(g0),
-                                         names.begin() + static_cast<std::ptrdiff_t>(std::min(names.size(), g0 + kGroup)));
-    std::vector<std::vector<double>> cols;
-    read_columns(data, group, cols);
-    parallel_for(group.size(), request.executor, [&](std::size_t k) {
-      Slot& s = slots[g0 + k];
-      s.entry = rank_column(group[k], cols[k], ctx, request.objective, &s.skipped);
-    });
-  }
+  const std::vector<std::size_t> index = data.resolve(names);
+  // Each thread reads a column and ranks it, then takes the next: reading and ranking
+  // overlap, and memory holds one column per thread. Columns are taken in increasing
+  // order and a failure stops the taking, so the failure of the first failing column is
+  // the one reported, whatever the threads.
+  const std::size_t threads = std::max<std::size_t>(
+      1,
+      std::min<std::size_t>(
+          names.size(),
+          request.executor != nullptr ? static_cast<std::size_t>(request.executor->threads()) : 1));
+  data.reserve_readers(threads);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  parallel_for(threads, request.executor, [&](std::size_t worker) {
+    RankScratch w;
+    screen::BatchView view;
+    std::vector<double> column;
+    for (std::size_t k = next++; k < names.size() && !stop; k = next++) {
+      Slot& s = slots[k];
+      try {
+        read_whole_column(data, index[k], worker, view, column);
+        // The file's statistics bound the values (a hint that shapes the keys).
+        s.entry = rank_column(names[k], column, ctx, request.objective, &s.skipped, w,
+                              data.value_bounds(names[k]));
+      } catch (...) {
+        s.error = std::current_exception();
+        stop = true;
+      }
+    }
+  });
+  for (const Slot& s : slots)
+    if (s.error) std::rethrow_exception(s.error);
   // Twins: a column equal row for row to an earlier one is listed under it. Candidates
   // share their figures; both are read again to compare them.
   std::vector<std::size_t> kept;  // slot indices of r.columns' entries
@@ -299,7 +458,9 @@ nlohmann::ordered_json at_json(const std::optional<screen::AtThreshold>& a) {
   return {{"value", number(a->threshold)}, {"RPI", number(a->rpi)}};
 }
 
-std::string fixed(double v, int digits) { return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : "-"; }
+std::string fixed(double v, int digits) {
+  return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : "-";
+}
 
 }  // namespace
 
@@ -333,32 +494,36 @@ std::string render_json(const RankResult& r, std::size_t top) {
 }
 
 std::string render_text(const RankResult& r, std::size_t top) {
-  std::string out = fmt::format("rank: {} columns of {} by the {} RPI of the best single limit, at {} included ({})\n",
-                                r.columns.size(), r.dataset, objective_name(r.objective), r.target.n, r.target.n_source);
+  std::string out = fmt::format(
+      "rank: {} columns of {} by the {} RPI of the best single limit, at {} included ({})\n",
+      r.columns.size(), r.dataset, objective_name(r.objective), r.target.n, r.target.n_source);
   if (!std::isnan(r.target.limit))
     out += fmt::format("limit threshold {:.6g} ({})\n", r.target.limit, r.target.limit_source);
-  out += fmt::format("\n{:>4}  {:<42} {:>9} {:>10} {:>8} {:>10} {:>8} {:>9}\n", "rank", "requirement", "included",
-                     "switch-over", "RPI", "limit", "RPI", "spearman");
+  out += fmt::format("\n{:>4}  {:<42} {:>9} {:>10} {:>8} {:>10} {:>8} {:>9}\n", "rank",
+                     "requirement", "included", "switch-over", "RPI", "limit", "RPI", "spearman");
   for (std::size_t i = 0; i < r.columns.size() && i < top; ++i) {
     const RankEntry& e = r.columns[i];
     const auto& f = e.figures;
     const std::string req = fmt::format("{} {} {:.6g}", e.column, e.direction, e.threshold);
-    out += fmt::format("{:>4}  {:<42} {:>9} {:>10} {:>8} {:>10} {:>8} {:>9}\n", i + 1, req, f.counts.included,
-                       f.switch_over.defined ? fmt::format("{:.6g}", f.switch_over.at.threshold) : "-",
-                       f.switch_over.defined ? fixed(f.switch_over.at.rpi, 4) : "-",
-                       f.limit ? fmt::format("{:.6g}", f.limit->threshold) : "-",
-                       f.limit ? fixed(f.limit->rpi, 4) : "-", fixed(e.spearman, 3));
+    out += fmt::format(
+        "{:>4}  {:<42} {:>9} {:>10} {:>8} {:>10} {:>8} {:>9}\n", i + 1, req, f.counts.included,
+        f.switch_over.defined ? fmt::format("{:.6g}", f.switch_over.at.threshold) : "-",
+        f.switch_over.defined ? fixed(f.switch_over.at.rpi, 4) : "-",
+        f.limit ? fmt::format("{:.6g}", f.limit->threshold) : "-",
+        f.limit ? fixed(f.limit->rpi, 4) : "-", fixed(e.spearman, 3));
     if (!e.twins.empty()) {
       std::string t;
       for (const auto& n : e.twins) t += (t.empty() ? "" : ", ") + n;
       out += fmt::format("      (equal row for row: {})\n", t);
     }
   }
-  if (r.columns.size() > top) out += fmt::format("  ... {} more (--top K)\n", r.columns.size() - top);
+  if (r.columns.size() > top)
+    out += fmt::format("  ... {} more (--top K)\n", r.columns.size() - top);
   if (!r.skipped.empty()) {
     std::size_t constant = 0;
     for (const auto& s : r.skipped) constant += s.reason == "constant" ? 1 : 0;
-    out += fmt::format("skipped: {} constant column(s), {} other(s)\n", constant, r.skipped.size() - constant);
+    out += fmt::format("skipped: {} constant column(s), {} other(s)\n", constant,
+                       r.skipped.size() - constant);
   }
   return out;
 }

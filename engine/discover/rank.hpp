@@ -9,16 +9,19 @@
 // equal inclusion the switch-over threshold is the metric's n-th smallest value
 // whatever the rule, so the ranking compares rules on one threshold.
 // Spearman's rho: Pearson's correlation of the average ranks of c and the metric.
-// Cost per column: a radix sort of the valid rows (thresholds and ranks from it) and
-// one counting pass.
+// Cost per column: a radix sort of the valid rows carrying the metric's positions, and
+// one pass over the sorted rows for the counts at both thresholds and the ranks.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
-#include "engine/exec/executor.hpp"
+#include "engine/discover/row_order.hpp"
 #include "engine/discover/table.hpp"
+#include "engine/exec/executor.hpp"
 
 namespace mountscreen::discover {
 
@@ -29,8 +32,8 @@ struct RankEntry {
   std::vector<std::string> twins;  // columns equal to this one row for row
   std::string direction;           // "<=" or ">="
   double threshold = 0.0;
-  Figures figures;                 // of `column direction threshold`
-  double spearman = 0.0;           // NaN when undefined
+  Figures figures;        // of `column direction threshold`
+  double spearman = 0.0;  // NaN when undefined
   [[nodiscard]] double objective(Objective o) const;
 };
 
@@ -43,7 +46,7 @@ struct RankRequest {
   bool params = false;  // also the varied mount parameters
   Objective objective = Objective::switch_over;
   exec::Executor* executor = nullptr;  // the search's threads (not owned; null: the caller's)
-  RowMask rows;  // the rows to count (empty: all); n applies to them
+  RowMask rows;                        // the rows to count (empty: all); n applies to them
   // Restrict to these columns (empty: every candidate column).
   std::vector<std::string> columns;
 };
@@ -57,29 +60,49 @@ struct RankResult {
   std::vector<Skipped> skipped;
 };
 
-// Reads the columns in groups (memory: the metric, the ids and 16 columns at a time).
+// Reads and ranks the columns one at a time per thread (memory: the metric, its order,
+// and per thread one column and its sort, 8 + 16 bytes per row; 8 more for a column
+// with NaN where the metric has a value). Twins are compared afterwards, read again.
 RankResult rank(const screen::Dataset& data, const RankRequest& request);
 
 // What every column of one ranking shares: the metric per row, the rows counted, the
-// inclusion n and the limit; the metric's average ranks and its switch-over threshold
-// over its valid rows, computed once.
+// inclusion n and the limit; the metric's order over its valid rows and its switch-over
+// threshold, computed once.
 struct RankContext {
   RankContext(const std::vector<double>& metric, RowMask mask, std::int64_t n, double limit);
   const std::vector<double>& metric;  // not owned; outlives this
   RowMask mask;
   std::int64_t n = 0;
   double limit = 0.0;
-  std::int64_t valid = 0;             // rows with a metric (in the mask)
-  double switch_over = 0.0;           // the metric's n-th smallest over them
-  std::vector<float> metric_ranks;    // per row (NaN where invalid); exact up to 2^23 rows
+  std::int64_t valid = 0;    // rows with a metric (in the mask)
+  double switch_over = 0.0;  // the metric's n-th smallest over them
+  MetricOrder order;         // the metric's order over them
+  std::int64_t bt = 0;       // of them, with metric <= switch_over
+  std::int64_t bl = 0;       // of them, with metric <= limit
+};
+
+// A column's working memory, reused from column to column (one per thread).
+struct RankScratch {
+  std::vector<std::uint64_t> items, scratch;
+  MetricOrder local;                 // the metric's order over a column's own valid rows
+  std::vector<std::uint32_t> fixed;  // runs of equal keys already in exact order (begin, end)
+  std::vector<std::pair<double, std::uint64_t>> run;
+  std::vector<std::uint32_t> order;  // rows in the column's order, for the rare slow paths
 };
 
 // One column's entry, from its values per row. Empty `skipped` unless skipped (a
-// constant column, too few valid rows). The figures are counted in one pass over the
-// valid rows with screen::at_from_counts (a tie at a threshold that takes every row in
-// is measured with screen::switchover itself).
-RankEntry rank_column(const std::string& name, const std::vector<double>& values, const RankContext& ctx,
-                      Objective objective, std::string* skipped);
+// constant column, too few valid rows). One radix sort of the valid rows carrying
+// their metric positions, then one pass in the column's order gives the thresholds'
+// counts and Spearman's rho (screen::at_from_counts; a tie at a threshold that takes
+// every row in is measured with screen::switchover itself).
+// `bounds`: the smallest and largest non-NaN value of `values` when the caller knows
+// them (a file's statistics); they only shape the sort's keys (KeyMap), so a wrong hint
+// costs time, never the result. Without, one pass finds them.
+RankEntry rank_column(const std::string& name, const std::vector<double>& values,
+                      const RankContext& ctx, Objective objective, std::string* skipped,
+                      RankScratch& scratch, std::optional<std::pair<double, double>> bounds);
+RankEntry rank_column(const std::string& name, const std::vector<double>& values,
+                      const RankContext& ctx, Objective objective, std::string* skipped);
 
 // Spearman's rank correlation over the rows where both are non-NaN and mask holds.
 double spearman(const std::vector<double>& a, const std::vector<double>& b, const RowMask& mask);

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <random>
+#include <string>
 
 #include "tests/engine/discover/discover_fixture.hpp"
 
@@ -17,8 +19,8 @@ struct Direct {
 
 // The figures of "the n smallest (or largest) values of c included", counted directly
 // from the definitions of docs/screening.md (no selection, no screen code).
-Direct direct(const std::vector<double>& c, const std::vector<double>& m, std::size_t n, bool smallest,
-              double limit) {
+Direct direct(const std::vector<double>& c, const std::vector<double>& m, std::size_t n,
+              bool smallest, double limit) {
   std::vector<std::size_t> order(c.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return c[x] < c[y]; });
@@ -40,14 +42,15 @@ Direct direct(const std::vector<double>& c, const std::vector<double>& m, std::s
 
 using RankTest = fixtures::DiscoverTest;
 
-RankResult rank_at(const std::string& path, std::int64_t n, double limit, Objective o) {
+RankResult rank_at(const std::string& path, std::int64_t n, double limit, Objective o,
+                   int threads = 2) {
   const auto data = screen::Dataset::open(path);
   RankRequest req;
   req.target.metric = "VDV";
   req.target.n = n;
   req.target.limit = limit;
   req.objective = o;
-  exec::Executor executor(2);
+  exec::Executor executor(threads);
   req.executor = &executor;
   return rank(data, req);
 }
@@ -59,7 +62,8 @@ TEST_F(RankTest, EachColumnsBestLimitMatchesADirectCountAndTheOrderIsByRpi) {
   for (std::size_t i = 0; i + 1 < r.columns.size(); ++i)
     EXPECT_LE(r.columns[i].figures.switch_over.at.rpi, r.columns[i + 1].figures.switch_over.at.rpi);
   for (const RankEntry& e : r.columns) {
-    const auto k = static_cast<std::size_t>(std::find(s.names.begin(), s.names.end(), e.column) - s.names.begin());
+    const auto k = static_cast<std::size_t>(std::find(s.names.begin(), s.names.end(), e.column) -
+                                            s.names.begin());
     const Direct le = direct(s.cols[k], s.cols[6], 230, true, 105.0);
     const Direct ge = direct(s.cols[k], s.cols[6], 230, false, 105.0);
     const Direct& want = le.rpi_switch <= ge.rpi_switch ? le : ge;
@@ -70,10 +74,12 @@ TEST_F(RankTest, EachColumnsBestLimitMatchesADirectCountAndTheOrderIsByRpi) {
     EXPECT_NEAR(e.figures.limit->rpi, want.rpi_limit, 1e-12) << e.column;
     // The threshold really includes n rows.
     std::size_t in = 0;
-    for (const double v : s.cols[k]) in += e.direction == "<=" ? v <= e.threshold : v >= e.threshold;
+    for (const double v : s.cols[k])
+      in += e.direction == "<=" ? v <= e.threshold : v >= e.threshold;
     EXPECT_EQ(in, 230u) << e.column;
   }
-  const auto a = std::find_if(r.columns.begin(), r.columns.end(), [](const RankEntry& e) { return e.column == "a"; });
+  const auto a = std::find_if(r.columns.begin(), r.columns.end(),
+                              [](const RankEntry& e) { return e.column == "a"; });
   ASSERT_NE(a, r.columns.end());
   EXPECT_EQ(a->twins, std::vector<std::string>{"a_twin"});
   ASSERT_EQ(r.skipped.size(), 1u);
@@ -100,7 +106,8 @@ TEST(Spearman, ClosedFormWithoutTiesAndOneForMonotoneMaps) {
   auto ranks = [](const std::vector<double>& v) {
     std::vector<double> r(v.size());
     for (std::size_t i = 0; i < v.size(); ++i)
-      r[i] = 1.0 + static_cast<double>(std::count_if(v.begin(), v.end(), [&](double x) { return x < v[i]; }));
+      r[i] = 1.0 + static_cast<double>(
+                       std::count_if(v.begin(), v.end(), [&](double x) { return x < v[i]; }));
     return r;
   };
   const auto ra = ranks(a), rb = ranks(b);
@@ -122,6 +129,116 @@ TEST(Spearman, ClosedFormWithoutTiesAndOneForMonotoneMaps) {
   RowMask mask(a.size(), 1);
   mask[3] = 0;
   EXPECT_NEAR(spearman(with_nan, b, {}), spearman(a, b, mask), 1e-15);
+}
+
+// Spearman's rho counted from its definition: average ranks by counting (rows below,
+// rows equal) over the rows where both have a value and the mask holds, then Pearson's
+// correlation of the ranks.
+double naive_spearman(const std::vector<double>& a, const std::vector<double>& b,
+                      const RowMask& mask) {
+  std::vector<double> x, y;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if ((mask.empty() || mask[i]) && !std::isnan(a[i]) && !std::isnan(b[i]))
+      x.push_back(a[i]), y.push_back(b[i]);
+  auto ranks = [](const std::vector<double>& v) {
+    std::vector<double> sorted = v;
+    std::sort(sorted.begin(), sorted.end());
+    std::vector<double> r(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const auto lo = std::lower_bound(sorted.begin(), sorted.end(), v[i]) - sorted.begin();
+      const auto hi = std::upper_bound(sorted.begin(), sorted.end(), v[i]) - sorted.begin();
+      r[i] = (static_cast<double>(lo + 1) + static_cast<double>(hi)) / 2.0;
+    }
+    return r;
+  };
+  const auto rx = ranks(x), ry = ranks(y);
+  const double mean = (static_cast<double>(x.size()) + 1.0) / 2.0;
+  double sxy = 0, sxx = 0, syy = 0;
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    sxy += (rx[i] - mean) * (ry[i] - mean);
+    sxx += (rx[i] - mean) * (rx[i] - mean);
+    syy += (ry[i] - mean) * (ry[i] - mean);
+  }
+  return sxy / std::sqrt(sxx * syy);
+}
+
+// An entry's figures as screen measures its rule: the flags of `c direction t` over
+// the rows where the column and the metric have a value (and the mask holds).
+Figures screened(const RankEntry& e, const std::vector<double>& c, const std::vector<double>& m,
+                 const RowMask& mask, double limit) {
+  Scorer sc(m);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const bool valid = (mask.empty() || mask[i]) && !std::isnan(c[i]) && !std::isnan(m[i]);
+    const bool in = e.direction == "<=" ? c[i] <= e.threshold : c[i] >= e.threshold;
+    sc.flags()[i] =
+        static_cast<std::uint8_t>(valid ? screen::kValid | (in ? screen::kIncluded : 0) : 0);
+  }
+  return sc.score(limit);
+}
+
+TEST(RankColumn, TiesNansMasksAndATiedMetricMatchScreeningTheRuleAndTheNaiveSpearman) {
+  std::mt19937_64 rng(31);
+  std::normal_distribution<double> z(0.0, 1.0);
+  const std::size_t rows = 4000;
+  std::vector<double> smooth(rows), discrete(rows), holes(rows), tail(rows), metric(rows),
+      tied_metric(rows);
+  for (std::size_t i = 0; i < rows; ++i) {
+    const double a = z(rng), b = z(rng);
+    smooth[i] = a;
+    discrete[i] = std::round(3.0 * b);                   // a few values: ties at every threshold
+    holes[i] = i % 9 == 0 ? std::nan("") : a + 0.3 * b;  // NaN where the metric has a value
+    tail[i] = 1e-3 * std::exp(3.0 * z(rng)) * (b < 0 ? -1.0 : 1.0);  // crosses zero, heavy tail
+    metric[i] = 100.0 + 10.0 * a - 5.0 * b + 4.0 * z(rng);
+    tied_metric[i] = std::round(metric[i] / 4.0);  // ties: the ranks' table
+  }
+  RowMask half(rows, 1);
+  for (std::size_t i = 0; i < rows; i += 2) half[i] = 0;
+  for (const auto* m : {&metric, &tied_metric}) {
+    for (const RowMask& mask : {RowMask{}, half}) {
+      const double limit = (*m)[7];
+      for (const std::int64_t n : {1, 600, 1300, 1777}) {
+        const RankContext ctx(*m, mask, n, limit);
+        for (const auto* c : {&smooth, &discrete, &holes, &tail}) {
+          std::string skipped;
+          RankScratch w;
+          const RankEntry e =
+              rank_column("c", *c, ctx, Objective::switch_over, &skipped, w, std::nullopt);
+          // A wrong hint for the bounds changes nothing.
+          std::string skipped2;
+          const RankEntry hinted = rank_column("c", *c, ctx, Objective::switch_over, &skipped2, w,
+                                               std::pair{-0.5, 0.25});
+          ASSERT_TRUE(skipped.empty()) << skipped;
+          const Figures want = screened(e, *c, *m, mask, limit);
+          EXPECT_EQ(e.figures.counts.included, want.counts.included);
+          EXPECT_EQ(e.figures.counts.valid, want.counts.valid);
+          ASSERT_EQ(e.figures.switch_over.defined, want.switch_over.defined);
+          if (want.switch_over.defined) {
+            EXPECT_EQ(e.figures.switch_over.at.threshold, want.switch_over.at.threshold);
+            EXPECT_EQ(e.figures.switch_over.at.at_i, want.switch_over.at.at_i);
+            EXPECT_EQ(e.figures.switch_over.at.bt_e, want.switch_over.at.bt_e);
+          }
+          ASSERT_TRUE(e.figures.limit && want.limit);
+          EXPECT_EQ(e.figures.limit->at_i, want.limit->at_i);
+          EXPECT_EQ(e.figures.limit->bt_e, want.limit->bt_e);
+          EXPECT_NEAR(e.spearman, naive_spearman(*c, *m, mask), 1e-12);
+          EXPECT_EQ(hinted.direction, e.direction);
+          EXPECT_EQ(hinted.threshold, e.threshold);
+          EXPECT_EQ(hinted.figures.switch_over.at.rpi, e.figures.switch_over.at.rpi);
+          EXPECT_EQ(hinted.spearman, e.spearman);
+        }
+      }
+    }
+  }
+}
+
+TEST_F(RankTest, TheRankingDoesNotDependOnTheThreads) {
+  const auto s = fixtures::small_data(dir.string(), 3000, 8);
+  const std::string first =
+      render_json(rank_at(s.path, 1100, 104.0, Objective::switch_over, 1), 100);
+  for (const int threads : {2, 3})
+    EXPECT_EQ(render_json(rank_at(s.path, 1100, 104.0, Objective::switch_over, threads), 100),
+              first)
+        << threads << " threads";
 }
 
 }  // namespace
