@@ -9,7 +9,6 @@
 #include <cmath>
 #include <exception>
 #include <limits>
-#include <nlohmann/json.hpp>
 #include <utility>
 
 namespace mountscreen::discover {
@@ -188,8 +187,8 @@ bool same_figures(const RankEntry& a, const RankEntry& b) {
 
 // One column of every batch into `out` (NaN where NULL), through `view` on reader
 // `worker` (data.reserve_readers covers it).
-void read_whole_column(const screen::Dataset& data, std::size_t column, std::size_t worker,
-                       screen::BatchView& view, std::vector<double>& out) {
+void read_whole_column(const io::Dataset& data, std::size_t column, std::size_t worker,
+                       io::BatchView& view, std::vector<double>& out) {
   out.resize(static_cast<std::size_t>(data.num_rows()));
   std::size_t at = 0;
   for (std::size_t b = 0; b < data.num_batches(); ++b) {
@@ -366,7 +365,7 @@ RankEntry rank_column(const std::string& name, const std::vector<double>& values
   return best;
 }
 
-RankResult rank(const screen::Dataset& data, const RankRequest& request) {
+RankResult rank(const io::Dataset& data, const RankRequest& request) {
   RankResult r;
   r.dataset = data.path();
   r.n_rows = data.num_rows();
@@ -401,7 +400,7 @@ RankResult rank(const screen::Dataset& data, const RankRequest& request) {
   std::atomic<bool> stop{false};
   parallel_for(threads, request.executor, [&](std::size_t worker) {
     RankScratch w;
-    screen::BatchView view;
+    io::BatchView view;
     std::vector<double> column;
     for (std::size_t k = next++; k < names.size() && !stop; k = next++) {
       Slot& s = slots[k];
@@ -445,87 +444,6 @@ RankResult rank(const screen::Dataset& data, const RankRequest& request) {
     return better(a.objective(r.objective), b.objective(r.objective));
   });
   return r;
-}
-
-namespace {
-
-nlohmann::ordered_json number(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
-}
-
-nlohmann::ordered_json at_json(const std::optional<screen::AtThreshold>& a) {
-  if (!a) return {{"value", nullptr}, {"RPI", nullptr}};
-  return {{"value", number(a->threshold)}, {"RPI", number(a->rpi)}};
-}
-
-std::string fixed(double v, int digits) {
-  return std::isfinite(v) ? fmt::format("{:.{}f}", v, digits) : "-";
-}
-
-}  // namespace
-
-std::string render_json(const RankResult& r, std::size_t top) {
-  nlohmann::ordered_json j;
-  j["dataset"] = r.dataset;
-  j["metric"] = r.target.metric;
-  j["n_rows"] = r.n_rows;
-  j["n_included"] = r.target.n;
-  j["inclusion"] = r.target.n_source;
-  j["limit"] = {{"value", number(r.target.limit)}, {"source", r.target.limit_source}};
-  j["objective"] = objective_name(r.objective);
-  auto& cols = j["columns"] = nlohmann::ordered_json::array();
-  for (std::size_t i = 0; i < r.columns.size() && i < top; ++i) {
-    const RankEntry& e = r.columns[i];
-    const auto& f = e.figures;
-    std::optional<screen::AtThreshold> so;
-    if (f.switch_over.defined) so = f.switch_over.at;
-    cols.push_back({{"column", e.column},
-                    {"twins", e.twins},
-                    {"direction", e.direction},
-                    {"threshold", number(e.threshold)},
-                    {"n_included", f.counts.included},
-                    {"switch_over", at_json(so)},
-                    {"limit", at_json(f.limit)},
-                    {"spearman", number(e.spearman)}});
-  }
-  auto& sk = j["skipped"] = nlohmann::ordered_json::array();
-  for (const auto& s : r.skipped) sk.push_back({{"column", s.column}, {"reason", s.reason}});
-  return j.dump(2) + "\n";
-}
-
-std::string render_text(const RankResult& r, std::size_t top) {
-  std::string out = fmt::format(
-      "rank: {} columns of {} by the {} RPI of the best single limit, at {} included ({})\n",
-      r.columns.size(), r.dataset, objective_name(r.objective), r.target.n, r.target.n_source);
-  if (!std::isnan(r.target.limit))
-    out += fmt::format("limit threshold {:.6g} ({})\n", r.target.limit, r.target.limit_source);
-  out += fmt::format("\n{:>4}  {:<42} {:>9} {:>10} {:>8} {:>10} {:>8} {:>9}\n", "rank",
-                     "requirement", "included", "switch-over", "RPI", "limit", "RPI", "spearman");
-  for (std::size_t i = 0; i < r.columns.size() && i < top; ++i) {
-    const RankEntry& e = r.columns[i];
-    const auto& f = e.figures;
-    const std::string req = fmt::format("{} {} {:.6g}", e.column, e.direction, e.threshold);
-    out += fmt::format(
-        "{:>4}  {:<42} {:>9} {:>10} {:>8} {:>10} {:>8} {:>9}\n", i + 1, req, f.counts.included,
-        f.switch_over.defined ? fmt::format("{:.6g}", f.switch_over.at.threshold) : "-",
-        f.switch_over.defined ? fixed(f.switch_over.at.rpi, 4) : "-",
-        f.limit ? fmt::format("{:.6g}", f.limit->threshold) : "-",
-        f.limit ? fixed(f.limit->rpi, 4) : "-", fixed(e.spearman, 3));
-    if (!e.twins.empty()) {
-      std::string t;
-      for (const auto& n : e.twins) t += (t.empty() ? "" : ", ") + n;
-      out += fmt::format("      (equal row for row: {})\n", t);
-    }
-  }
-  if (r.columns.size() > top)
-    out += fmt::format("  ... {} more (--top K)\n", r.columns.size() - top);
-  if (!r.skipped.empty()) {
-    std::size_t constant = 0;
-    for (const auto& s : r.skipped) constant += s.reason == "constant" ? 1 : 0;
-    out += fmt::format("skipped: {} constant column(s), {} other(s)\n", constant,
-                       r.skipped.size() - constant);
-  }
-  return out;
 }
 
 }  // namespace mountscreen::discover

@@ -63,7 +63,7 @@ struct RankResult {
 // Reads and ranks the columns one at a time per thread (memory: the metric, its order,
 // and per thread one column and its sort, 8 + 16 bytes per row; 8 more for a column
 // with NaN where the metric has a value). Twins are compared afterwards, read again.
-RankResult rank(const screen::Dataset& data, const RankRequest& request);
+RankResult rank(const io::Dataset& data, const RankRequest& request);
 
 // What every column of one ranking shares: the metric per row, the rows counted, the
 // inclusion n and the limit; the metric's order over its valid rows and its switch-over
@@ -107,10 +107,7 @@ RankEntry rank_column(const std::string& name, const std::vector<double>& values
 // Spearman's rank correlation over the rows where both are non-NaN and mask holds.
 double spearman(const std::vector<double>& a, const std::vector<double>& b, const RowMask& mask);
 
-std::string render_text(const RankResult& r, std::size_t top);
-std::string render_json(const RankResult& r, std::size_t top);
-
-// Shared with suggest's renderers.
+// "switch-over" or "limit", as the reports name the objective.
 std::string objective_name(Objective o);
 
 }  // namespace mountscreen::discover

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numeric>
 #include <random>
@@ -44,7 +45,7 @@ using RankTest = fixtures::DiscoverTest;
 
 RankResult rank_at(const std::string& path, std::int64_t n, double limit, Objective o,
                    int threads = 2) {
-  const auto data = screen::Dataset::open(path);
+  const auto data = io::Dataset::open(path);
   RankRequest req;
   req.target.metric = "VDV";
   req.target.n = n;
@@ -231,14 +232,36 @@ TEST(RankColumn, TiesNansMasksAndATiedMetricMatchScreeningTheRuleAndTheNaiveSpea
   }
 }
 
+// Everything the renderers print of a ranking, bit for bit.
+void expect_same_ranking(const RankResult& a, const RankResult& b, int threads) {
+  ASSERT_EQ(a.columns.size(), b.columns.size()) << threads << " threads";
+  for (std::size_t i = 0; i < a.columns.size(); ++i) {
+    const RankEntry &x = a.columns[i], &y = b.columns[i];
+    EXPECT_EQ(x.column, y.column) << threads << " threads";
+    EXPECT_EQ(x.twins, y.twins);
+    EXPECT_EQ(x.direction, y.direction);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(x.threshold), std::bit_cast<std::uint64_t>(y.threshold));
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(x.spearman), std::bit_cast<std::uint64_t>(y.spearman));
+    EXPECT_EQ(x.figures.counts.included, y.figures.counts.included);
+    EXPECT_EQ(std::bit_cast<std::uint64_t>(x.figures.switch_over.at.rpi),
+              std::bit_cast<std::uint64_t>(y.figures.switch_over.at.rpi));
+    ASSERT_EQ(x.figures.limit.has_value(), y.figures.limit.has_value());
+    if (x.figures.limit) {
+      EXPECT_EQ(std::bit_cast<std::uint64_t>(x.figures.limit->rpi),
+                std::bit_cast<std::uint64_t>(y.figures.limit->rpi));
+    }
+  }
+  ASSERT_EQ(a.skipped.size(), b.skipped.size());
+  for (std::size_t i = 0; i < a.skipped.size(); ++i)
+    EXPECT_EQ(a.skipped[i].column, b.skipped[i].column);
+}
+
 TEST_F(RankTest, TheRankingDoesNotDependOnTheThreads) {
   const auto s = fixtures::small_data(dir.string(), 3000, 8);
-  const std::string first =
-      render_json(rank_at(s.path, 1100, 104.0, Objective::switch_over, 1), 100);
+  const RankResult first = rank_at(s.path, 1100, 104.0, Objective::switch_over, 1);
   for (const int threads : {2, 3})
-    EXPECT_EQ(render_json(rank_at(s.path, 1100, 104.0, Objective::switch_over, threads), 100),
-              first)
-        << threads << " threads";
+    expect_same_ranking(rank_at(s.path, 1100, 104.0, Objective::switch_over, threads), first,
+                        threads);
 }
 
 }  // namespace
