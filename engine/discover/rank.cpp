@@ -334,16 +334,16 @@ RankEntry rank_column(const std::string& name, const std::vector<double>& values
     // #included among the valid rows (docs/screening.md): t_star when no tie moved it.
     double so = t_star;
     if (included != n) {
-      std::vector<double> m;
-      for (const std::uint32_t i : rows_in_order()) m.push_back(ctx.metric[i]);
-      std::nth_element(m.begin(), m.begin() + (included - 1), m.end());
-      so = m[static_cast<std::size_t>(included - 1)];
-      std::int64_t b = 0, o = 0;
-      for (const std::uint32_t i : rows_in_order()) {
-        const bool in = is_le ? values[i] <= t : values[i] >= t;
-        b += ctx.metric[i] <= so;
-        o += in && ctx.metric[i] <= so;
-      }
+      // From the metric's order over the same rows: the value at position #included,
+      // the positions at or below it, and the included rows among them (the included
+      // positions of the column's order are a prefix for <=, a suffix for >=).
+      so = ctx.metric[ord.row[static_cast<std::size_t>(included - 1)]];
+      const std::int64_t b = ord.count_at_most(ctx.metric, so);
+      const auto b32 = static_cast<std::uint32_t>(b);
+      const auto k = static_cast<std::size_t>(included);
+      std::int64_t o = 0;
+      for (std::size_t i = is_le ? 0 : uvalid - k, end = is_le ? k : uvalid; i < end; ++i)
+        o += static_cast<std::uint32_t>(c.item(i)) < b32 ? 1 : 0;
       f.switch_over.defined = true;
       f.switch_over.at = screen::at_from_counts(so, b, included, o);
     } else {
