@@ -90,60 +90,90 @@ struct PassSums {
 // the metric; both rank sets have the mean (rows + 1) / 2, so one pass gives the
 // covariance. Every rank and partial sum is a multiple of 1/4 far below 2^53, so the
 // sums within a run of ties are exact whatever the order of its rows.
-PassSums one_pass(SortedColumn& c, std::size_t in_le, std::size_t in_ge, std::int64_t bt,
-                  std::int64_t bl) {
-  PassSums s;
+template <bool kTiedMetric>
+PassSums one_pass(SortedColumn& c, std::size_t in_le, std::size_t in_ge, std::uint32_t bt,
+                  std::uint32_t bl) {
   const std::size_t n = c.size();
   const double mean = (static_cast<double>(n) + 1.0) / 2.0;
   const std::size_t ge_from = n - in_ge;
-  const auto bt32 = static_cast<std::uint32_t>(bt), bl32 = static_cast<std::uint32_t>(bl);
-  const MetricOrder& ord = c.order();
-  std::int64_t ok_le = 0, ok_ge = 0, okl_le = 0, okl_ge = 0;
-  const auto count = [&](std::size_t k, std::uint32_t p) {
-    const std::int64_t g = p < bt32 ? 1 : 0, gl = p < bl32 ? 1 : 0;
-    const std::int64_t le = k < in_le ? 1 : 0, ge = k >= ge_from ? 1 : 0;
-    ok_le += le & g;
-    ok_ge += ge & g;
-    okl_le += le & gl;
-    okl_ge += ge & gl;
+  const std::uint32_t* rank2 = c.order().rank2.data();
+  const auto twice_rank = [&](std::uint32_t p) {
+    return kTiedMetric ? static_cast<double>(rank2[p]) : static_cast<double>(2 * p + 2);
   };
-  // A tie group [b, e) of equal values, in order.
-  const auto group = [&](std::size_t b, std::size_t e) {
-    const double ra = (static_cast<double>(b + 1) + static_cast<double>(e)) / 2.0 - mean;
-    double rb_sum = 0, rb2 = 0;
-    for (std::size_t k = b; k < e; ++k) {
-      const auto p = static_cast<std::uint32_t>(c.item(k));
-      const double rb = 0.5 * static_cast<double>(ord.twice_rank(p)) - mean;
-      rb_sum += rb;
-      rb2 += rb * rb;
-      count(k, p);
+  double sab = 0, saa = 0, sbb = 0;
+  std::int64_t g = 0, gl = 0;  // acceptable rows before the position reached
+  std::int64_t g_le = 0, gl_le = 0, g_ge = 0, gl_ge = 0;  // ... before in_le and ge_from
+  // in_le and ge_from part values <= t_le from larger ones (>= t_ge from smaller ones),
+  // so they fall between groups of equal values: checked where a group starts.
+  const auto mark = [&](std::size_t k) {
+    if (k == in_le) {
+      g_le = g;
+      gl_le = gl;
     }
-    s.sab += ra * rb_sum;
-    s.saa += ra * ra * static_cast<double>(e - b);
-    s.sbb += rb2;
+    if (k == ge_from) {
+      g_ge = g;
+      gl_ge = gl;
+    }
   };
   for (std::size_t i = 0; i < n;) {
-    if (i + 1 == n || (c.item(i + 1) >> 32) != (c.item(i) >> 32)) {  // a key of its own
-      group(i, i + 1);
+    const std::uint64_t x = c.item(i);
+    if (i + 1 == n || (c.item(i + 1) >> 32) != (x >> 32)) {  // a key of its own
+      mark(i);
+      const auto p = static_cast<std::uint32_t>(x);
+      const double ra = static_cast<double>(i + 1) - mean;
+      const double rb = 0.5 * twice_rank(p) - mean;
+      sab += ra * rb;
+      saa += ra * ra;
+      sbb += rb * rb;
+      g += p < bt ? 1 : 0;
+      gl += p < bl ? 1 : 0;
       ++i;
       continue;
     }
     const auto [b, e] = c.run_of(i);
     c.fix(b, e);
-    std::size_t g = b;
+    std::size_t from = b;
     for (std::size_t k = b + 1; k <= e; ++k) {
       // Exact keys: the run is one group.
-      if (k < e && (c.exact() || c.run_value(k - b) == c.run_value(g - b))) continue;
-      group(g, k);
-      g = k;
+      if (k < e && (c.exact() || c.run_value(k - b) == c.run_value(from - b))) continue;
+      // The tie group [from, k): its rows share the mean of their ranks.
+      mark(from);
+      const double ra = (static_cast<double>(from + 1) + static_cast<double>(k)) / 2.0 - mean;
+      double rb_sum = 0, rb2 = 0;
+      for (std::size_t j = from; j < k; ++j) {
+        const auto p = static_cast<std::uint32_t>(c.item(j));
+        const double rb = 0.5 * twice_rank(p) - mean;
+        rb_sum += rb;
+        rb2 += rb * rb;
+        g += p < bt ? 1 : 0;
+        gl += p < bl ? 1 : 0;
+      }
+      sab += ra * rb_sum;
+      saa += ra * ra * static_cast<double>(k - from);
+      sbb += rb2;
+      from = k;
     }
     i = e;
   }
-  s.ok_le = ok_le;
-  s.ok_ge = ok_ge;
-  s.okl_le = okl_le;
-  s.okl_ge = okl_ge;
+  mark(n);
+  PassSums s;
+  s.sab = sab;
+  s.saa = saa;
+  s.sbb = sbb;
+  s.ok_le = g_le;
+  s.okl_le = gl_le;
+  s.ok_ge = g - g_ge;
+  s.okl_ge = gl - gl_ge;
   return s;
+}
+
+// A single key's row is its own tie group, so its terms are those of the group formula
+// exactly: (2 (i + 1)) / 2 = i + 1, x * 1 = x, 0 + x = x.
+PassSums one_pass(SortedColumn& c, std::size_t in_le, std::size_t in_ge, std::int64_t bt,
+                  std::int64_t bl) {
+  const auto bt32 = static_cast<std::uint32_t>(bt), bl32 = static_cast<std::uint32_t>(bl);
+  return c.order().rank2.empty() ? one_pass<false>(c, in_le, in_ge, bt32, bl32)
+                                 : one_pass<true>(c, in_le, in_ge, bt32, bl32);
 }
 
 // The smallest and largest non-NaN value (lo > hi: none).
@@ -254,11 +284,10 @@ RankEntry rank_column(const std::string& name, const std::vector<double>& values
   const KeyMap keys = lo <= hi ? KeyMap(lo, hi) : KeyMap(0.0, 0.0);  // lo > hi: no value to key
   // The rows counted: the metric's valid rows, unless the column lacks a value in some
   // of them; then the metric is ordered again over the rows where both have one.
-  SortStats st = sort_positions(values, ctx.order, keys, w.items, w.scratch);
-  const bool shared = st.missing == 0;
+  const bool shared = sort_positions(values, ctx.order, keys, w.items, w.scratch).missing == 0;
   if (!shared) {
     order_metric(ctx.metric, values, ctx.mask, w.local, w.items, w.scratch);
-    st = sort_positions(values, w.local, keys, w.items, w.scratch);
+    sort_positions(values, w.local, keys, w.items, w.scratch);
   }
   const MetricOrder& ord = shared ? ctx.order : w.local;
   const auto valid = static_cast<std::int64_t>(ord.size());
@@ -267,7 +296,12 @@ RankEntry rank_column(const std::string& name, const std::vector<double>& values
     *skipped = fmt::format("{} valid rows: cannot include {}", valid, n);
     return e;
   }
-  if (st.lo == st.hi) {
+  SortedColumn c(values, ord, keys.exact, w);
+  const auto un = static_cast<std::size_t>(n), uvalid = static_cast<std::size_t>(valid);
+  // The smallest and the largest value, once their runs are in exact order.
+  c.fix_at(0);
+  c.fix_at(uvalid - 1);
+  if (c.value(0) == c.value(uvalid - 1)) {
     *skipped = "constant";
     return e;
   }
@@ -276,8 +310,6 @@ RankEntry rank_column(const std::string& name, const std::vector<double>& values
   const std::int64_t bt = shared ? ctx.bt : ord.count_at_most(ctx.metric, t_star);
   const std::int64_t bl = shared ? ctx.bl : ord.count_at_most(ctx.metric, ctx.limit);
 
-  SortedColumn c(values, ord, keys.exact, w);
-  const auto un = static_cast<std::size_t>(n), uvalid = static_cast<std::size_t>(valid);
   // The n-th smallest and the one after it (for <=), the n-th largest and the one
   // before it (for >=).
   for (const std::size_t k : {un - 1, un, uvalid - un, uvalid - un - 1}) c.fix_at(k);

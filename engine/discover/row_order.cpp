@@ -135,7 +135,6 @@ SortStats sort_positions(const std::vector<double>& v, const MetricOrder& ord, c
   items.resize(ord.size());
   std::size_t n = 0;
   const std::uint32_t* pos = ord.pos.data();
-  double lo = st.lo, hi = st.hi;
   for (std::size_t i = 0; i < v.size(); ++i) {
     const std::uint32_t p = pos[i];
     if (p == kNoPosition) continue;
@@ -144,14 +143,10 @@ SortStats sort_positions(const std::vector<double>& v, const MetricOrder& ord, c
       ++st.missing;
       continue;
     }
-    lo = d < lo ? d : lo;
-    hi = d > hi ? d : hi;
     const std::uint64_t x = (std::uint64_t{keys(d)} << kKeyShift) | p;
     items[n++] = x;
     count_digits(count, x);
   }
-  st.lo = lo;
-  st.hi = hi;
   items.resize(n);
   if (st.missing > 0) return st;
   scatter(count, items, scratch);

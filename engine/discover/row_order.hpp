@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <bit>
 #include <cstdint>
-#include <limits>
 #include <vector>
 
 #include "engine/discover/table.hpp"
@@ -88,8 +87,6 @@ struct KeyMap {
 // What the gathering pass of sort_positions saw over the rows `ord` counts.
 struct SortStats {
   std::int64_t missing = 0;  // rows with NaN in v: nothing sorted then
-  double lo = std::numeric_limits<double>::infinity(),
-         hi = -std::numeric_limits<double>::infinity();  // of the others
 };
 
 // The rows `ord` counts ascending by keys(v), as items (key << 32 | metric position) in

@@ -186,7 +186,6 @@ void expect_positions_sorted(const std::vector<double>& v, double lo, double hi)
   std::sort(want.begin(), want.end());
   ASSERT_EQ(items.size(), want.size());
   if (want.empty()) return;
-  EXPECT_TRUE(st.lo == want.front() && st.hi == want.back());
   std::vector<double> got;
   for (const std::uint64_t x : items) got.push_back(v[ord.row[static_cast<std::uint32_t>(x)]]);
   // Keys never decrease with the value, and equal values share their key.
