@@ -88,8 +88,9 @@ struct PassSums {
 
 // Spearman's rho is Pearson's correlation of the average ranks of the column and of
 // the metric; both rank sets have the mean (rows + 1) / 2, so one pass gives the
-// covariance. Every rank and partial sum is a multiple of 1/4 far below 2^53, so the
-// sums within a run of ties are exact whatever the order of its rows.
+// covariance. Ranks are multiples of 1/2, so the sums within a tie group of fewer than
+// about 9,000 rows are exact whatever the order of its rows; a larger one is summed in
+// the sort's order (rows ascending, or metric positions), whatever the threads.
 template <bool kTiedMetric>
 PassSums one_pass(SortedColumn& c, std::size_t in_le, std::size_t in_ge, std::uint32_t bt,
                   std::uint32_t bl) {

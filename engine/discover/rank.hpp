@@ -84,8 +84,7 @@ struct RankContext {
 // A column's working memory, reused from column to column (one per thread).
 struct RankScratch {
   std::vector<std::uint64_t> items, scratch;
-  MetricOrder local;                 // the metric's order over a column's own valid rows
-  std::vector<std::uint32_t> fixed;  // runs of equal keys already in exact order (begin, end)
+  MetricOrder local;  // the metric's order over a column's own valid rows
   std::vector<std::pair<double, std::uint64_t>> run;
   std::vector<std::uint32_t> order;  // rows in the column's order, for the rare slow paths
 };

@@ -1,9 +1,11 @@
 #pragma once
-// The valid rows of a column in the order of its values, for rank's order statistics
-// and Spearman ranks: a stable LSD radix sort on (float key << 32 | row), then each run
-// of equal float keys ordered by the exact double. Rounding to float is monotone, so
-// this is the order std::sort gives on the doubles (with -0.0 == +0.0; the order among
-// equal doubles is unspecified, as with std::sort).
+// Rows in the order of their values, for rank's order statistics and Spearman ranks:
+// stable LSD radix sorts of (32-bit key << 32 | payload), then each run of equal keys
+// ordered by the exact double where keys can be shared by unequal values. The keys
+// never decrease as the value grows, so this is the order std::sort gives on the
+// doubles (with -0.0 == +0.0). sort_rows orders the metric (float keys, row payloads)
+// once per ranking; sort_positions orders each column (keys spread over the column's
+// range, metric positions as payloads).
 
 #include <algorithm>
 #include <bit>
@@ -23,10 +25,6 @@ namespace mountscreen::discover {
 void sort_rows(const std::vector<double>& v, const std::vector<double>& other, const RowMask& mask,
                std::vector<std::uint64_t>& keys, std::vector<std::uint64_t>& scratch,
                std::vector<std::uint32_t>& order);
-
-}  // namespace mountscreen::discover
-
-namespace mountscreen::discover {
 
 // No position: a row the ranking does not count.
 inline constexpr std::uint32_t kNoPosition = 0xFFFFFFFFu;
