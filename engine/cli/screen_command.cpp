@@ -212,7 +212,7 @@ int run(const ScreenCliOptions& opt, bool compare, dist::Reducer& reducer) {
                          static_cast<std::uint64_t>(reducer.rank()));
     data.restrict_batches(mine.begin, mine.end - mine.begin);
   }
-  request.reducer = &reducer;
+  request.reducer = ranks ? &reducer : nullptr;  // one process: exactly the path without MPI
   request.limit = opt.limit.limit;
   if (!opt.limit.limit_from.empty())
     request.limit_from = screen::RuleSource{opt.limit.limit_from, {}, {}};

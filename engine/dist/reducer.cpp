@@ -76,6 +76,11 @@ void rethrow_serialized(const std::string& bytes) {
 }
 
 void Reducer::settle(std::exception_ptr local) {
+  if (size() == 1) {  // nothing to agree on: the one-process path stays as it was
+    if (!local) return;
+    settled_ = true;
+    std::rethrow_exception(local);
+  }
   char mine = kOk;
   if (local) {
     mine = announced() ? kFailedAnnounced : kFailed;
