@@ -35,6 +35,31 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(pegtl 3.2 REQUIRED)
 
+# The Python module (python/, docs/python.md): built when pybind11 is found (Debian
+# pybind11-dev). A Python extension is a shared object, so every engine library it
+# links is compiled position-independent (-fPIC); -fno-semantic-interposition keeps
+# calls between the engine's own functions as direct (and inlinable) as in -fPIE code,
+# so the `screen` program's scan runs the same instructions (docs/python.md, "Build").
+# Not with the sanitizers: the host `python3` would need their runtimes preloaded.
+option(MOUNTSCREEN_BUILD_PYTHON "Build the Python module when pybind11 is found" ON)
+set(MOUNTSCREEN_PYTHON OFF)
+if(MOUNTSCREEN_BUILD_PYTHON AND NOT MOUNTSCREEN_SANITIZE)
+  # The Debian interpreter, for which python3-numpy and python3-pybind11 are installed,
+  # unless -DPYTHON_EXECUTABLE names another Python 3.
+  if(NOT PYTHON_EXECUTABLE)
+    find_program(PYTHON_EXECUTABLE NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  endif()
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set(MOUNTSCREEN_PYTHON ON)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+    add_compile_options(-fno-semantic-interposition)
+  else()
+    message(STATUS "pybind11 not found (Debian pybind11-dev python3-pybind11): "
+                   "the Python module and its tests are skipped")
+  endif()
+endif()
+
 # How fmt and toml++ are linked, said once. Debian ships both as shared libraries
 # only. fmt is used in its compiled mode everywhere (no translation unit compiles its
 # implementation, as the header-only mode makes each of them do); a static program
@@ -58,6 +83,9 @@ endif()
 # grammar links engine/diag; target names resolve at generation, so the order is free.
 add_subdirectory(grammar)
 add_subdirectory(engine)
+if(MOUNTSCREEN_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(MOUNTSCREEN_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -12,6 +12,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev tao-pegtl-dev
   libzstd-dev libsnappy-dev liblz4-dev libbrotli-dev zlib1g-dev
   python3 python3-numpy python3-scipy python3-pandas
+  pybind11-dev python3-pybind11 python3-pytest python3-dev
   chromium
 )
 # Node.js (with npm) runs the DuckDB/hyparquet interop peers. Some images ship a

@@ -10,7 +10,6 @@ add_executable(screen
   check_command.cpp
   inspect_command.cpp
   convert_command.cpp
-  output_format.cpp
   one_setup.cpp
   rank_command.cpp
   suggest_command.cpp)

@@ -12,9 +12,8 @@
 #include <string>
 
 #include "engine/cli/commands.hpp"
-#include "engine/cli/output_format.hpp"
+#include "engine/io/table_output.hpp"
 #include "engine/diag/diagnostic.hpp"
-#include "engine/diag/suggest.hpp"
 #include "engine/io/csv/csv_reader.hpp"
 #include "engine/io/csv/csv_writer.hpp"
 #include "engine/io/parquet/reader.hpp"
@@ -31,52 +30,8 @@ struct ConvertOptions {
   int threads = 0;
 };
 
-// The positions in `schema` of the --columns names, in the order given; every
-// column when none is given.
-std::vector<std::size_t> pick_columns(const std::vector<std::string>& names,
-                                      const std::vector<io::ColumnDescriptor>& schema,
-                                      const std::string& input) {
-  std::vector<std::size_t> out;
-  if (names.empty()) {
-    for (std::size_t i = 0; i < schema.size(); ++i) out.push_back(i);
-    return out;
-  }
-  std::vector<std::string> all;
-  for (const auto& d : schema) all.push_back(d.name);
-  Diagnostics problems;
-  for (const auto& name : names) {
-    const auto it = std::find(all.begin(), all.end(), name);
-    if (it != all.end()) {
-      out.push_back(static_cast<std::size_t>(it - all.begin()));
-      continue;
-    }
-    Diagnostic d;
-    d.code = "convert-unknown-column";
-    d.message = fmt::format("--columns: no column '{}' in {}", name, input);
-    const auto m = closest_match(name, all);
-    d.hint = m ? fmt::format("did you mean '{}'?", *m) : "`screen inspect` lists the columns";
-    problems.add(std::move(d));
-  }
-  if (!problems.empty()) throw InputError(std::move(problems));
-  return out;
-}
-
-io::Table project(io::Table t, const std::vector<std::size_t>& columns) {
-  io::Table out;
-  out.num_rows = t.num_rows;
-  for (const std::size_t c : columns) out.columns.push_back(std::move(t.columns[c]));
-  return out;
-}
-
-std::vector<io::ColumnDescriptor> project(const std::vector<io::ColumnDescriptor>& schema,
-                                          const std::vector<std::size_t>& columns) {
-  std::vector<io::ColumnDescriptor> out;
-  for (const std::size_t c : columns) out.push_back(schema[c]);
-  return out;
-}
-
 int run_convert(const ConvertOptions& o) {
-  const TableFormat format = table_format(o.output, "OUT");
+  const io::TableFormat format = io::table_format(o.output, "OUT");
   io::parquet::WriterOptions w;
   w.compression = o.compression;
   w.row_group_rows = o.row_group_rows ? o.row_group_rows : std::size_t{128 * 1024};
@@ -89,9 +44,9 @@ int run_convert(const ConvertOptions& o) {
     csv_options.warnings = &warnings;
     io::Table t = io::csv::read_csv(o.input, csv_options);
     std::fputs(render_text(warnings).c_str(), stderr);
-    const auto picked = pick_columns(o.columns, t.schema(), o.input);
-    t = project(std::move(t), picked);
-    TableOutput out(o.output, format, t.schema(), w);
+    const auto picked = io::pick_columns(o.columns, t.schema(), o.input, "--columns");
+    t = io::project(std::move(t), picked);
+    io::TableOutput out(o.output, format, t.schema(), w);
     out.write(t, false);
     out.close();
     rows = t.num_rows;
@@ -100,13 +55,13 @@ int run_convert(const ConvertOptions& o) {
     io::parquet::ReaderOptions ro;
     ro.executor = &executor;
     const auto reader = io::parquet::ParquetReader::open(o.input, ro);
-    const auto picked = pick_columns(o.columns, reader.schema(), o.input);
+    const auto picked = io::pick_columns(o.columns, reader.schema(), o.input, "--columns");
     for (const auto& kv : reader.key_value_metadata()) {
       if (kv.value) w.key_value_metadata.emplace_back(kv.key, *kv.value);
     }
     const bool keep_groups = o.row_group_rows == 0;
     if (keep_groups) w.row_group_rows = std::size_t{1} << 40;
-    TableOutput out(o.output, format, project(reader.schema(), picked), w);
+    io::TableOutput out(o.output, format, io::project(reader.schema(), picked), w);
     for (std::size_t g = 0; g < reader.num_row_groups(); ++g) {
       out.write(reader.read_row_group(g, picked), keep_groups);
     }

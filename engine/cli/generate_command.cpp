@@ -10,10 +10,9 @@
 #include <string>
 
 #include "engine/cli/commands.hpp"
-#include "engine/cli/output_format.hpp"
+#include "engine/io/table_output.hpp"
 #include "engine/generate/generator.hpp"
 #include "engine/io/atomic_file.hpp"
-#include "engine/io/parquet/reader.hpp"
 #include "engine/model/setup_file.hpp"
 
 namespace mountscreen::cli {
@@ -67,31 +66,10 @@ class ProgressBar {
   Clock::time_point start_, last_;
 };
 
-// Copies the Parquet file `from` into the CSV file `to`, one row group at a time, and
-// removes `from` (also when the copy fails).
-void copy_as_csv(const std::string& from, const std::string& to) {
-  struct Remove {
-    const std::string& path;
-    ~Remove() { std::remove(path.c_str()); }
-  } remove{from};
-  const auto reader = io::parquet::ParquetReader::open(from);
-  TableOutput csv(to, TableFormat::csv, reader.schema());
-  for (std::size_t g = 0; g < reader.num_row_groups(); ++g) csv.write(reader.read_row_group(g));
-  csv.close();
-}
-
 int run(const GenerateCliOptions& opt) {
   const Setup setup = load_setup_file(opt.setup_path);
   if (!opt.quiet) std::fputs(mountscreen::render_text(setup.warnings, setup.source_text).c_str(), stderr);
-  SamplingSpec spec = setup.sampling;
-  if (opt.n) {
-    if (*opt.n == 0) throw InputError(usage_error("-n must be at least 1", "give the number of setups to sample"));
-    spec.n = *opt.n;
-  }
-  if (opt.seed) spec.seed = *opt.seed;
-  if (opt.method == "mc") spec.method = SamplingMethod::mc;
-  if (opt.method == "lhs") spec.method = SamplingMethod::lhs;
-  if (opt.method == "sobol") spec.method = SamplingMethod::sobol;
+  const SamplingSpec spec = generate::with_overrides(setup.sampling, {opt.n, opt.seed, opt.method});
 
   generate::Options g;
   g.end = spec.n;
@@ -120,7 +98,7 @@ int run(const GenerateCliOptions& opt) {
   std::string out = opt.output;
   if (out.empty()) out = std::filesystem::path(opt.setup_path).replace_extension(".parquet").string();
   // CSV: the Parquet dataset is generated beside the target, then copied into it.
-  const bool csv = table_format(out, "-o") == TableFormat::csv;
+  const bool csv = io::table_format(out, "-o") == io::TableFormat::csv;
   const std::string dataset = csv ? io::intermediate_path(out, "generated.parquet") : out;
 
   if (spec.method == SamplingMethod::sobol && (spec.n & (spec.n - 1)) != 0 && !opt.quiet) {
@@ -134,7 +112,7 @@ int run(const GenerateCliOptions& opt) {
 
   // Ctrl-C, SIGTERM and SIGHUP end the program and remove the temporary (main.cpp).
   const generate::Summary s = generate::generate(setup, spec, dataset, g);
-  if (csv) copy_as_csv(dataset, out);
+  if (csv) io::copy_parquet_as_csv(dataset, out);
 
   if (!opt.quiet) {
     fmt::print("wrote {} ({} [{}, {}) of {} {} setups, seed {}; {})\n", out,

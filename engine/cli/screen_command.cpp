@@ -15,7 +15,7 @@
 
 #include "engine/cli/commands.hpp"
 #include "engine/cli/one_setup.hpp"
-#include "engine/cli/output_format.hpp"
+#include "engine/io/table_output.hpp"
 #include "engine/cli/screen_options.hpp"
 #include "engine/io/atomic_file.hpp"
 #include "engine/report/report.hpp"
@@ -148,7 +148,7 @@ int run_one_setup(const ScreenCliOptions& opt) {
 
 int run(const ScreenCliOptions& opt, bool compare) {
   if (is_setup_file(opt.data)) return run_one_setup(opt);
-  if (!opt.explain.empty()) table_format(opt.explain, "--explain");  // before any work
+  if (!opt.explain.empty()) io::table_format(opt.explain, "--explain");  // before any work
   exec::Executor executor(opt.threads);
   Diagnostics warnings;
   const screen::Dataset data = screen::Dataset::open(opt.data, &executor, &warnings);

@@ -92,6 +92,35 @@ void resize_chunk_table(io::Table& t, std::size_t rows) {
 
 }  // namespace
 
+SamplingSpec with_overrides(SamplingSpec spec, const DesignOverrides& overrides) {
+  const auto bad = [](std::string message, std::string hint) {
+    Diagnostic d;
+    d.code = "generate-bad-option";
+    d.message = std::move(message);
+    d.hint = std::move(hint);
+    return InputError(std::move(d));
+  };
+  if (overrides.n) {
+    if (*overrides.n == 0)
+      throw bad("-n must be at least 1", "give the number of setups to sample");
+    spec.n = *overrides.n;
+  }
+  if (overrides.seed) spec.seed = *overrides.seed;
+  if (!overrides.method.empty()) {
+    constexpr SamplingMethod kMethods[] = {SamplingMethod::mc, SamplingMethod::lhs,
+                                           SamplingMethod::sobol};
+    const auto it = std::find_if(std::begin(kMethods), std::end(kMethods), [&](SamplingMethod m) {
+      return to_string(m) == overrides.method;
+    });
+    if (it == std::end(kMethods)) {
+      throw bad(fmt::format("method '{}' is none of mc, lhs, sobol", overrides.method),
+                "mc: Monte Carlo, lhs: Latin hypercube, sobol: Sobol points");
+    }
+    spec.method = *it;
+  }
+  return spec;
+}
+
 std::vector<io::ColumnDescriptor> dataset_schema(const Setup& setup, const SamplingSpec& spec) {
   const sampling::Design design(setup, spec);
   std::vector<io::ColumnDescriptor> schema;

@@ -21,6 +21,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,18 @@ struct Summary {
 struct Cancelled : std::runtime_error {
   Cancelled() : std::runtime_error("generation cancelled") {}
 };
+
+// What a caller changes of a setup's [sampling] design (`screen generate -n, --seed,
+// --method`, mountscreen.generate's arguments); unset: as the setup says.
+struct DesignOverrides {
+  std::optional<std::uint64_t> n;
+  std::optional<std::uint64_t> seed;
+  std::string method;  // "mc", "lhs", "sobol"; empty: the setup's
+};
+
+// `spec` with `overrides` applied. InputError generate-bad-option for n = 0 or a method
+// that is none of mc, lhs, sobol.
+SamplingSpec with_overrides(SamplingSpec spec, const DesignOverrides& overrides);
 
 // The dataset schema for a setup: id, the varied parameters, the quantities, status.
 std::vector<io::ColumnDescriptor> dataset_schema(const Setup& setup, const SamplingSpec& spec);

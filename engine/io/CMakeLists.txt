@@ -11,6 +11,7 @@ add_library(mountscreen_io
   table.cpp
   summary.cpp
   atomic_file.cpp
+  table_output.cpp
   parquet/thrift.cpp
   parquet/metadata.cpp
   parquet/footer.cpp

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "engine/diag/diagnostic.hpp"
+#include "engine/diag/suggest.hpp"
+
 namespace mountscreen::io {
 
 ColumnDescriptor make_descriptor(std::string name, ValueType type, bool nullable) {
@@ -281,6 +284,48 @@ Table slice_rows(const Table& t, std::size_t begin, std::size_t end) {
     append_rows(part, c, begin, end);
     out.columns.push_back(std::move(part));
   }
+  return out;
+}
+
+std::vector<std::size_t> pick_columns(const std::vector<std::string>& names,
+                                      const std::vector<ColumnDescriptor>& schema,
+                                      const std::string& input, const std::string& option) {
+  std::vector<std::size_t> out;
+  if (names.empty()) {
+    for (std::size_t i = 0; i < schema.size(); ++i) out.push_back(i);
+    return out;
+  }
+  std::vector<std::string> all;
+  for (const auto& d : schema) all.push_back(d.name);
+  Diagnostics problems;
+  for (const auto& name : names) {
+    const auto it = std::find(all.begin(), all.end(), name);
+    if (it != all.end()) {
+      out.push_back(static_cast<std::size_t>(it - all.begin()));
+      continue;
+    }
+    Diagnostic d;
+    d.code = "convert-unknown-column";
+    d.message = fmt::format("{}: no column '{}' in {}", option, name, input);
+    const auto m = closest_match(name, all);
+    d.hint = m ? fmt::format("did you mean '{}'?", *m) : "`screen inspect` lists the columns";
+    problems.add(std::move(d));
+  }
+  if (!problems.empty()) throw InputError(std::move(problems));
+  return out;
+}
+
+Table project(Table t, const std::vector<std::size_t>& positions) {
+  Table out;
+  out.num_rows = t.num_rows;
+  for (const std::size_t c : positions) out.columns.push_back(std::move(t.columns[c]));
+  return out;
+}
+
+std::vector<ColumnDescriptor> project(const std::vector<ColumnDescriptor>& schema,
+                                      const std::vector<std::size_t>& positions) {
+  std::vector<ColumnDescriptor> out;
+  for (const std::size_t c : positions) out.push_back(schema[c]);
   return out;
 }
 

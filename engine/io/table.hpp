@@ -209,4 +209,17 @@ void append_rows(Column& dst, const Column& src, std::size_t begin, std::size_t 
 // Rows [begin, end) of `t` as a table of their own (copies).
 Table slice_rows(const Table& t, std::size_t begin, std::size_t end);
 
+// The positions in `schema` of the columns `names` asks for, in that order; every
+// column when `names` is empty. InputError convert-unknown-column (with a "did you
+// mean") for a name not in `schema`; `option` and `input` name where the list was
+// given and the file it was looked up in, for the message.
+std::vector<std::size_t> pick_columns(const std::vector<std::string>& names,
+                                      const std::vector<ColumnDescriptor>& schema,
+                                      const std::string& input, const std::string& option);
+
+// The columns at `positions` of `t`, in that order (moved out of `t`).
+Table project(Table t, const std::vector<std::size_t>& positions);
+std::vector<ColumnDescriptor> project(const std::vector<ColumnDescriptor>& schema,
+                                      const std::vector<std::size_t>& positions);
+
 }  // namespace mountscreen::io

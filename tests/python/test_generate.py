@@ -1,0 +1,56 @@
+"""mountscreen.generate against `screen generate`."""
+
+import numpy as np
+import pytest
+
+from conftest import NOMINAL, mountscreen, run_screen
+
+
+def test_out_writes_the_bytes_the_cli_writes(tmp_path):
+    cli = tmp_path / "cli.parquet"
+    run_screen("generate", NOMINAL, "-n", 3000, "--seed", 7, "--method", "lhs", "-o", cli, "--quiet")
+    ours = tmp_path / "ours.parquet"
+    summary = mountscreen.generate(str(NOMINAL), n=3000, seed=7, method="lhs", threads=2, out=ours)
+    assert ours.read_bytes() == cli.read_bytes()
+    assert summary["rows"] == 3000 and summary["path"] == str(ours)
+    assert sum(summary["rows_by_status"].values()) == 3000
+
+
+def test_out_csv_is_the_cli_csv(tmp_path):
+    cli = tmp_path / "cli.csv"
+    run_screen("generate", NOMINAL, "-n", 500, "-o", cli, "--quiet")
+    ours = tmp_path / "ours.csv"
+    mountscreen.generate(str(NOMINAL), n=500, out=ours)
+    assert ours.read_bytes() == cli.read_bytes()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cli.csv", "ours.csv"]  # no leftovers
+
+
+def test_arrays_hold_the_rows_of_the_cli_dataset(tmp_path):
+    cli = tmp_path / "cli.parquet"
+    run_screen("generate", NOMINAL, "-n", 2000, "--seed", 3, "-o", cli, "--quiet")
+    expected = mountscreen.read(cli)
+    got = mountscreen.generate(NOMINAL, n=2000, seed=3, threads=1)
+    assert list(got) == list(expected)
+    for name, column in expected.items():
+        assert got[name].dtype == column.dtype, name
+        np.testing.assert_array_equal(got[name], column, err_msg=name)
+    assert got["id"].dtype == np.int64 and got["VDV"].dtype == np.float64
+    assert set(got["status"]) <= {"ok", "K_not_pd", "overdamped", "unstable", "ill_conditioned"}
+
+
+def test_same_seed_same_arrays_whatever_the_thread_count():
+    one = mountscreen.generate(NOMINAL, n=1500, threads=1)
+    two = mountscreen.generate(NOMINAL, n=1500, threads=2)
+    for name in one:
+        np.testing.assert_array_equal(one[name], two[name], err_msg=name)
+
+
+def test_bad_overrides_are_input_errors():
+    with pytest.raises(mountscreen.InputError) as caught:
+        mountscreen.generate(NOMINAL, n=0)
+    assert caught.value.diagnostics[0]["code"] == "generate-bad-option"
+    with pytest.raises(mountscreen.InputError, match="sobol"):
+        mountscreen.generate(NOMINAL, n=10, method="random")
+    with pytest.raises(mountscreen.InputError) as caught:
+        mountscreen.generate(NOMINAL, n=10, out="x.xlsx")
+    assert caught.value.diagnostics[0]["code"] == "unknown-output-format"
