@@ -7,7 +7,8 @@ pybind11_add_module(mountscreen_python MODULE NO_EXTRAS
   module.cpp
   arrays.cpp
   errors.cpp
-  arguments.cpp)
+  arguments.cpp
+  screening.cpp)
 set(MOUNTSCREEN_PYTHON_PACKAGE ${PROJECT_BINARY_DIR}/python/mountscreen)
 set_target_properties(mountscreen_python PROPERTIES
   OUTPUT_NAME _mountscreen
@@ -16,7 +17,7 @@ set_target_properties(mountscreen_python PROPERTIES
   VISIBILITY_INLINES_HIDDEN ON)
 target_include_directories(mountscreen_python PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(mountscreen_python PRIVATE
-  mountscreen_analysis mountscreen_generate mountscreen_io mountscreen_diag mountscreen_exec
+  mountscreen_analysis mountscreen_generate mountscreen_screen mountscreen_discover mountscreen_report mountscreen_io mountscreen_diag mountscreen_exec
   mountscreen_toml mountscreen_fmt mountscreen_options)
 target_compile_definitions(mountscreen_python PRIVATE MOUNTSCREEN_VERSION="${PROJECT_VERSION}")
 # Only PyInit__mountscreen is exported: the engine's and the codecs' symbols (linked from

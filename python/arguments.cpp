@@ -1,6 +1,7 @@
 #include "python/arguments.hpp"
 
 #include <fmt/format.h>
+#include <pybind11/numpy.h>
 
 #include <toml++/toml.h>
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <variant>
 
 #include "engine/model/setup_file.hpp"
+#include "engine/screen/request.hpp"
 
 namespace mountscreen::python {
 
@@ -112,6 +114,100 @@ SourceArgument source_argument(py::handle value, std::string_view extension,
 
 Setup load_setup(const SourceArgument& source) {
   return source.is_path() ? load_setup_file(source.path) : parse_setup(source.text, source.name);
+}
+
+screen::RuleSource rule_argument(py::handle value, std::string_view text_name,
+                                 std::string_view argument) {
+  SourceArgument a = source_argument(value, ".req", text_name, argument);
+  if (a.is_path()) return {std::move(a.path), std::nullopt, {}};
+  return {std::move(a.name), std::move(a.text), {}};
+}
+
+void apply_sets(py::handle sets, std::vector<screen::RuleSource>& rules) {
+  if (sets.is_none()) return;
+  if (!py::hasattr(sets, "items")) {
+    throw py::type_error("sets: expected a mapping of \"NAME\" or \"FILE:NAME\" -> number");
+  }
+  std::vector<screen::ParamSetting> settings;
+  for (const py::handle kv : sets.attr("items")()) {
+    const auto pair = py::reinterpret_borrow<py::tuple>(kv);
+    const std::string key = py::str(pair[0]).cast<std::string>();
+    const double value = py::float_(pair[1]).cast<double>();
+    screen::ParamSetting s{{}, key, value, fmt::format("{}={}", key, value)};
+    if (const auto colon = key.rfind(':'); colon != std::string::npos && colon > 0) {
+      s.file = key.substr(0, colon);
+      s.name = key.substr(colon + 1);
+    }
+    settings.push_back(std::move(s));
+  }
+  const auto overrides = screen::assign_settings(settings, rules);
+  for (std::size_t i = 0; i < rules.size(); ++i) rules[i].overrides = overrides[i];
+}
+
+DataArgument::~DataArgument() {
+  if (arrays.empty()) return;
+  py::gil_scoped_acquire gil;
+  arrays.clear();
+}
+
+io::Dataset DataArgument::open(exec::Executor* executor, Diagnostics* warnings) const {
+  if (!path.empty()) return io::Dataset::open(path, executor, warnings);
+  return io::Dataset::from_columns(name, columns, rows);
+}
+
+DataArgument data_argument(py::handle value) {
+  DataArgument out;
+  if (py::isinstance<py::str>(value) || is_path_like(value)) {
+    out.path = path_argument(value, "data");
+    return out;
+  }
+  py::object items;
+  if (py::hasattr(value, "iloc") && py::hasattr(value, "columns")) {  // a pandas DataFrame
+    out.name = "<DataFrame>";
+    py::list pairs;
+    for (const py::handle c : value.attr("columns")) {
+      pairs.append(py::make_tuple(c, value.attr("__getitem__")(c).attr("to_numpy")()));
+    }
+    items = pairs;
+  } else if (py::hasattr(value, "items")) {
+    out.name = "<arrays>";
+    items = value.attr("items")();
+  } else {
+    throw py::type_error(
+        fmt::format("data: expected a path, a mapping of column name -> array or "
+                    "a pandas DataFrame, got {}",
+                    py::type::of(value).attr("__name__").cast<std::string>()));
+  }
+  const py::object numpy = py::module_::import("numpy");
+  bool first = true;
+  for (const py::handle kv : items) {
+    const auto pair = py::reinterpret_borrow<py::tuple>(kv);
+    const std::string name = py::str(pair[0]).cast<std::string>();
+    py::array a = numpy.attr("asarray")(pair[1]);
+    if (a.ndim() != 1) {
+      throw py::value_error(
+          fmt::format("column '{}': expected a 1-D array, got {} dimensions", name, a.ndim()));
+    }
+    const auto rows = static_cast<std::size_t>(a.shape(0));
+    if (!first && rows != out.rows) {
+      throw py::value_error(
+          fmt::format("column '{}' has {} rows, the columns before it {}", name, rows, out.rows));
+    }
+    out.rows = rows;
+    first = false;
+    io::BorrowedColumn c;
+    c.name = name;
+    const char kind = a.dtype().kind();
+    if (kind == 'f' || kind == 'i' || kind == 'u' || kind == 'b') {
+      // float64 and contiguous: as it is; anything else numeric: a float64 copy.
+      auto doubles = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+      if (!doubles) throw py::error_already_set();
+      c.values = doubles.data();
+      out.arrays.push_back(std::move(doubles));
+    }
+    out.columns.push_back(std::move(c));
+  }
+  return out;
 }
 
 SourceArgument setup_argument(py::handle value) {

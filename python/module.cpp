@@ -4,7 +4,6 @@
 // CPUs this process may use), and converts the result back.
 #include <fmt/format.h>
 #include <pybind11/stl.h>
-#include <stdlib.h>
 
 #include <filesystem>
 #include <optional>
@@ -21,6 +20,8 @@
 #include "python/arguments.hpp"
 #include "python/arrays.hpp"
 #include "python/errors.hpp"
+#include "python/screening.hpp"
+#include "python/temporary_directory.hpp"
 
 namespace mountscreen::python {
 
@@ -46,33 +47,6 @@ py::dict analyze_setup(py::handle setup_arg) {
   out["status"] = std::string(to_string(a.status));
   return out;
 }
-
-// A directory of its own under the system's temporary directory, removed with it.
-class TemporaryDirectory {
- public:
-  TemporaryDirectory() {
-    std::string pattern = (std::filesystem::temp_directory_path() / "mountscreen-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) {
-      Diagnostic d;
-      d.code = "write-failed";
-      d.message = fmt::format("cannot create a temporary directory in {}",
-                              std::filesystem::temp_directory_path().string());
-      d.hint = "set TMPDIR to a writable directory";
-      throw RunError(std::move(d));
-    }
-    path_ = pattern;
-  }
-  ~TemporaryDirectory() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TemporaryDirectory(const TemporaryDirectory&) = delete;
-  TemporaryDirectory& operator=(const TemporaryDirectory&) = delete;
-  [[nodiscard]] std::string file(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  std::filesystem::path path_;
-};
 
 // Every row group of the columns `picked` of `reader` as one table.
 io::Table read_all(const io::parquet::ParquetReader& reader,
@@ -207,6 +181,7 @@ PYBIND11_MODULE(_mountscreen, m) {
   m.doc() = "The mountscreen engine (docs/python.md); use the package `mountscreen`.";
   m.attr("__version__") = MOUNTSCREEN_VERSION;
   register_errors(m);
+  register_screening(m);
   m.def("analyze", &analyze_setup, py::arg("setup"),
         "Modal analysis of one setup (a path, TOML text or a dict with the setup file's keys): "
         "a dict of the `screen analyze --json` keys, NaN where it writes null.");

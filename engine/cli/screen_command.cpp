@@ -22,48 +22,12 @@
 #include "engine/report/report.hpp"
 #include "engine/report/screen_text.hpp"
 #include "engine/screen/request.hpp"
-#include "grammar/parser.hpp"
 
 namespace mountscreen::cli {
 
-namespace {
-
-// The names of the params a rule file declares; none when it does not parse (loading
-// it reports why).
-std::set<std::string> declared_params(const std::string& path) {
-  std::set<std::string> out;
-  const grammar::ParseResult parsed = grammar::parse_rule_file(path);
-  for (const auto& st : parsed.file.statements) {
-    if (st.kind == grammar::StatementKind::param) out.insert(st.name);
-  }
-  return out;
-}
-
-// The index in `files` of the rule file `name` designates.
-std::size_t file_named(const std::string& name, const std::vector<std::string>& files,
-                       const std::string& set) {
-  std::vector<std::size_t> hits;
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    const std::filesystem::path p(files[i]);
-    if (files[i] == name || p.filename() == name || p.stem() == name) hits.push_back(i);
-  }
-  if (hits.size() == 1) return hits.front();
-  Diagnostic d;
-  d.code = "bad-set";
-  d.message = hits.empty()
-                  ? fmt::format("--set '{}': '{}' is none of the rule files", set, name)
-                  : fmt::format("--set '{}': '{}' names {} rule files", set, name, hits.size());
-  d.hint = fmt::format("name the file as given: {}", fmt::join(files, ", "));
-  throw InputError(d);
-}
-
-}  // namespace
-
 std::vector<std::map<std::string, double>> parse_sets(const std::vector<std::string>& sets,
                                                       const std::vector<std::string>& files) {
-  std::vector<std::map<std::string, double>> plain(files.size()), qualified(files.size());
-  std::vector<std::set<std::string>> declared;
-  for (const auto& f : files) declared.push_back(declared_params(f));
+  std::vector<screen::ParamSetting> settings;
   for (const auto& s : sets) {
     const auto eq = s.find('=');
     Diagnostic d;
@@ -81,26 +45,17 @@ std::vector<std::map<std::string, double>> parse_sets(const std::vector<std::str
       throw InputError(d);
     }
     const std::string lhs = s.substr(0, eq);
+    screen::ParamSetting setting{{}, lhs, v, s};
     if (const auto colon = lhs.rfind(':'); colon != std::string::npos) {
       if (colon == 0 || colon + 1 == lhs.size()) throw InputError(d);
-      qualified[file_named(lhs.substr(0, colon), files, s)][lhs.substr(colon + 1)] = v;
-      continue;
+      setting.file = lhs.substr(0, colon);
+      setting.name = lhs.substr(colon + 1);
     }
-    bool any = false;
-    for (std::size_t i = 0; i < files.size(); ++i) {
-      if (declared[i].count(lhs)) {
-        plain[i][lhs] = v;
-        any = true;
-      }
-    }
-    if (!any) {
-      for (auto& p : plain) p[lhs] = v;
-    }
+    settings.push_back(std::move(setting));
   }
-  for (std::size_t i = 0; i < files.size(); ++i) {
-    for (const auto& [k, v] : qualified[i]) plain[i][k] = v;
-  }
-  return plain;
+  std::vector<screen::RuleSource> rules;
+  for (const auto& f : files) rules.push_back({f, std::nullopt, {}});
+  return screen::assign_settings(settings, rules);
 }
 
 void add_limit_options(CLI::App* sub, LimitOptions& o) {

@@ -35,6 +35,10 @@ struct Dataset::Impl {
   std::optional<parquet::ParquetReader> parquet;
   std::optional<Table> csv;
   bool float_statistics_nan_free = false;
+  // from_columns: the borrowed columns, their common length and the batch size.
+  std::optional<std::vector<BorrowedColumn>> borrowed;
+  std::size_t borrowed_rows = 0;
+  std::size_t borrowed_batch = 1;
 };
 
 Dataset::Dataset(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
@@ -64,12 +68,24 @@ Dataset Dataset::open(const std::string& path, exec::Executor* executor, Diagnos
   return Dataset(std::move(impl));
 }
 
+Dataset Dataset::from_columns(std::string name, std::vector<BorrowedColumn> columns, std::size_t rows,
+                              std::size_t batch_rows) {
+  auto impl = std::make_unique<Impl>();
+  impl->path = std::move(name);
+  impl->borrowed = std::move(columns);
+  impl->borrowed_rows = rows;
+  impl->borrowed_batch = std::max<std::size_t>(1, batch_rows);
+  return Dataset(std::move(impl));
+}
+
 const std::string& Dataset::path() const { return impl_->path; }
 
 std::vector<ColumnInfo> Dataset::columns() const {
   std::vector<ColumnInfo> out;
   if (impl_->parquet) {
     for (const auto& d : impl_->parquet->schema()) out.push_back({d.name, numeric(d.value_type)});
+  } else if (impl_->borrowed) {
+    for (const auto& c : *impl_->borrowed) out.push_back({c.name, c.values != nullptr});
   } else {
     for (const auto& c : impl_->csv->columns) out.push_back({c.descriptor.name, numeric(c.descriptor.value_type)});
   }
@@ -84,10 +100,14 @@ bool Dataset::has_column(const std::string& name) const {
 }
 
 std::int64_t Dataset::num_rows() const {
+  if (impl_->borrowed) return static_cast<std::int64_t>(impl_->borrowed_rows);
   return impl_->parquet ? impl_->parquet->num_rows() : static_cast<std::int64_t>(impl_->csv->num_rows);
 }
 
 std::size_t Dataset::num_batches() const {
+  if (impl_->borrowed) {  // one (empty) batch for no rows, as a CSV file without rows
+    return std::max<std::size_t>(1, (impl_->borrowed_rows + impl_->borrowed_batch - 1) / impl_->borrowed_batch);
+  }
   return impl_->parquet ? impl_->parquet->num_row_groups() : 1;
 }
 
@@ -100,6 +120,10 @@ std::vector<std::pair<std::string, std::string>> Dataset::metadata() const {
 }
 
 std::size_t Dataset::batch_rows(std::size_t b) const {
+  if (impl_->borrowed) {
+    const std::size_t begin = b * impl_->borrowed_batch;
+    return begin >= impl_->borrowed_rows ? 0 : std::min(impl_->borrowed_batch, impl_->borrowed_rows - begin);
+  }
   return impl_->parquet ? static_cast<std::size_t>(impl_->parquet->row_group_rows(b)) : impl_->csv->num_rows;
 }
 
@@ -147,6 +171,15 @@ void point_at(BatchView& view, std::size_t k, const Column* c) {
 std::vector<std::size_t> Dataset::resolve(const std::vector<std::string>& names) const {
   if (impl_->parquet) return impl_->parquet->resolve(names);
   std::vector<std::size_t> out;
+  if (impl_->borrowed) {
+    const std::vector<BorrowedColumn>& cols = *impl_->borrowed;
+    for (const std::string& n : names) {
+      const auto it = std::find_if(cols.begin(), cols.end(), [&](const BorrowedColumn& c) { return c.name == n; });
+      if (it == cols.end()) throw std::logic_error(fmt::format("column '{}' not in the dataset", n));
+      out.push_back(static_cast<std::size_t>(it - cols.begin()));
+    }
+    return out;
+  }
   const Table& t = *impl_->csv;
   for (const std::string& n : names) {
     const Column* c = t.find(n);
@@ -182,6 +215,17 @@ void Dataset::read_column(std::size_t b, std::size_t column, std::size_t k, Batc
     }
     impl_->parquet->read_chunk(b, column, view.storage[k], worker);
     point_at(view, k, &view.storage[k]);
+  } else if (impl_->borrowed) {
+    // In place: the batch's rows of the caller's column.
+    const BorrowedColumn& c = (*impl_->borrowed)[column];
+    const std::size_t begin = b * impl_->borrowed_batch;
+    view.validity[k] = c.validity != nullptr ? c.validity + begin : nullptr;
+    if (c.values != nullptr) {
+      view.values[k] = c.values + begin;
+    } else {  // not numeric: NaN, as a string column of a file
+      view.converted[k].assign(view.rows, std::numeric_limits<double>::quiet_NaN());
+      view.values[k] = view.converted[k].data();
+    }
   } else {
     point_at(view, k, &impl_->csv->columns[column]);
   }

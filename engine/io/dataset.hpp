@@ -1,5 +1,5 @@
 // A dataset as the screening engine sees it: a Parquet file (or directory of part
-// files) or a CSV file, read batch by batch (one Parquet row group at a time) with
+// files), a CSV file or columns in memory (from_columns), read batch by batch (one Parquet row group at a time) with
 // only the requested columns, every numeric column as doubles plus validity.
 #pragma once
 
@@ -49,14 +49,35 @@ struct BatchView {
   std::vector<std::vector<double>> converted;  // non-DOUBLE columns as doubles
 };
 
+// A numeric column in the caller's memory, for Dataset::from_columns: the dataset's
+// `rows` doubles at `values` (NaN where NULL) and, when not null, one validity byte per
+// row at `validity` (1 = present). `values` null: a column that is not numeric
+// (strings), known by its name only, as a CSV string column is. Not owned.
+struct BorrowedColumn {
+  std::string name;
+  const double* values = nullptr;
+  const std::uint8_t* validity = nullptr;
+};
+
 class Dataset {
  public:
+  // Rows per batch of a dataset of borrowed columns: as many as the row groups
+  // `screen generate` writes, so that the scan spreads over the executor's threads
+  // alike and its per-batch work stays in the caches.
+  static constexpr std::size_t kBorrowedBatchRows = 32 * 1024;
   // Throws InputError (parquet-*, csv-*) for unreadable input. `executor` (not owned,
   // null: the caller's thread only) decodes read()'s columns side by side; it must
   // outlive the dataset. A CSV file's warnings (Excel error cells read as NULL) go to
   // `warnings` (not owned; null: dropped).
   static Dataset open(const std::string& path, exec::Executor* executor = nullptr,
                       Diagnostics* warnings = nullptr);
+  // `rows` rows of columns the caller holds in memory (the Python module's NumPy
+  // arrays), read in place, without a copy, in batches of `batch_rows` rows. The
+  // memory must stay unchanged and alive as long as the dataset. `name` is what
+  // path() returns (reports show it). There are no statistics: column_ranges() and
+  // value_bounds() know nothing.
+  static Dataset from_columns(std::string name, std::vector<BorrowedColumn> columns, std::size_t rows,
+                              std::size_t batch_rows = kBorrowedBatchRows);
   Dataset(Dataset&&) noexcept;
   Dataset& operator=(Dataset&&) noexcept;
   ~Dataset();

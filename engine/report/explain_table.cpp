@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 
 #include "engine/expr/reference.hpp"
@@ -38,12 +39,9 @@ void push_acceptable(io::Column& col, double metric, double threshold) {
   col.validity.push_back(known ? 1 : 0);
 }
 
-}  // namespace
-
-void write_explain(const std::string& path, const std::vector<const expr::RuleSet*>& sets,
-                   const screen::ScreenRun& run, const io::Dataset& data) {
+// The explain table's columns for `sets`.
+std::vector<io::ColumnDescriptor> explain_schema(const std::vector<const expr::RuleSet*>& sets) {
   const expr::RuleSet& first = *sets.front();
-  const double limit = run.report.limit;
   std::vector<io::ColumnDescriptor> schema;
   schema.push_back(io::make_descriptor("id", io::ValueType::int64, false));
   schema.push_back(io::make_descriptor(first.metric, io::ValueType::float64, true));
@@ -60,13 +58,14 @@ void write_explain(const std::string& path, const std::vector<const expr::RuleSe
       schema.push_back(io::make_descriptor(p + "margin_" + q.label, io::ValueType::float64, true));
     }
   }
-  std::optional<io::parquet::ParquetWriter> parquet;
-  std::optional<io::csv::CsvWriter> csv;
-  if (io::csv::is_csv_path(path)) {
-    csv.emplace(path, schema);
-  } else {
-    parquet.emplace(path, schema);
-  }
+  return schema;
+}
+
+// Hands the explain table's rows to `sink` one batch of `data` at a time.
+void explain_batches(const std::vector<const expr::RuleSet*>& sets, const screen::ScreenRun& run,
+                     const io::Dataset& data, const std::vector<io::ColumnDescriptor>& schema,
+                     const std::function<void(const io::Table&)>& sink) {
+  const double limit = run.report.limit;
   std::size_t row0 = 0;
   std::vector<double> values;
   for (std::size_t b = 0; b < data.num_batches(); ++b) {
@@ -115,17 +114,50 @@ void write_explain(const std::string& path, const std::vector<const expr::RuleSe
       c0 += 4 + rs.requirements.size();
     }
     row0 += t.num_rows;
+    sink(t);
+  }
+}
+
+}  // namespace
+
+void write_explain(const std::string& path, const std::vector<const expr::RuleSet*>& sets,
+                   const screen::ScreenRun& run, const io::Dataset& data) {
+  const std::vector<io::ColumnDescriptor> schema = explain_schema(sets);
+  std::optional<io::parquet::ParquetWriter> parquet;
+  std::optional<io::csv::CsvWriter> csv;
+  if (io::csv::is_csv_path(path)) {
+    csv.emplace(path, schema);
+  } else {
+    parquet.emplace(path, schema);
+  }
+  explain_batches(sets, run, data, schema, [&](const io::Table& t) {
     if (csv) {
       csv->write(t);
     } else {
       parquet->write(t);
     }
-  }
+  });
   if (csv) {
     csv->close();
   } else {
     parquet->close();
   }
+}
+
+io::Table explain_table(const std::vector<const expr::RuleSet*>& sets, const screen::ScreenRun& run,
+                        const io::Dataset& data) {
+  io::Table out;
+  for (const auto& d : explain_schema(sets)) {
+    io::Column col;
+    col.descriptor = d;
+    col.values = io::make_values(d.value_type);
+    out.columns.push_back(std::move(col));
+  }
+  explain_batches(sets, run, data, out.schema(), [&](const io::Table& t) {
+    for (std::size_t c = 0; c < t.columns.size(); ++c) io::append_rows(out.columns[c], t.columns[c]);
+    out.num_rows += t.num_rows;
+  });
+  return out;
 }
 
 }  // namespace mountscreen::report

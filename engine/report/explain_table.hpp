@@ -21,4 +21,8 @@ namespace mountscreen::report {
 void write_explain(const std::string& path, const std::vector<const expr::RuleSet*>& sets,
                    const screen::ScreenRun& run, const io::Dataset& data);
 
+// The same rows and columns as one table in memory (the Python module's explain=True).
+io::Table explain_table(const std::vector<const expr::RuleSet*>& sets, const screen::ScreenRun& run,
+                        const io::Dataset& data);
+
 }  // namespace mountscreen::report

@@ -4,7 +4,9 @@
 // evaluate them in one pass, derive the thresholds and the report.
 #pragma once
 
+#include <map>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "engine/exec/executor.hpp"
@@ -36,6 +38,22 @@ struct Result {
   // The rule sets as the report and --explain writers take them (valid while `sets` lives).
   [[nodiscard]] std::vector<const expr::RuleSet*> set_pointers() const;
 };
+
+// One param setting a caller gives (`--set [FILE:]NAME=VALUE`; in Python
+// sets={"[FILE:]NAME": VALUE}).
+struct ParamSetting {
+  std::string file;  // empty: every rule set that declares `name` (all when none does)
+  std::string name;
+  double value = 0.0;
+  std::string written;  // as the caller wrote it, for messages
+};
+
+// The overrides of each of `rules`, in order: a FILE-qualified setting goes to the one
+// rule set FILE names (as given, its file name or its stem; InputError bad-set for none
+// or several), a plain one to every rule set that declares the param, or to all when
+// none does (binding then reports unknown-param). FILE-qualified settings win.
+std::vector<std::map<std::string, double>> assign_settings(const std::vector<ParamSetting>& settings,
+                                                           const std::vector<RuleSource>& rules);
 
 // Throws InputError: every diagnostic of a rule file that does not parse or bind (with
 // its text), `metric-mismatch` for rule sets with different metrics, `no-rules` for

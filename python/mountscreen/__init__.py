@@ -8,11 +8,13 @@ prints, as Python dicts. Problems with the input raise InputError, whose
 """
 
 from . import _mountscreen
-from ._mountscreen import InputError, RunError, analyze, generate, write
+from ._mountscreen import InputError, RunError, analyze, compare, generate, rank, screen, suggest, tune, write
 
 __version__ = _mountscreen.__version__
 
-__all__ = ["InputError", "RunError", "analyze", "generate", "read", "write"]
+__all__ = [
+    "InputError", "RunError", "analyze", "compare", "generate", "rank", "read", "screen", "suggest", "tune", "write",
+]
 
 
 def read(path, columns=None, as_pandas=False, *, threads=None):

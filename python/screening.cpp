@@ -1,0 +1,303 @@
+// screen, compare, tune, rank, suggest for Python: the Request the CLI builds from its
+// options, built from keyword arguments, run by the same entry points, and the result
+// rendered by the CLI's own JSON renderers (engine/report) and parsed by Python's
+// json, so that a result is the dict `--format json` prints, whatever the data's form.
+#include "python/screening.hpp"
+
+#include <fmt/format.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/discover/rank.hpp"
+#include "engine/discover/suggest.hpp"
+#include "engine/report/discovery_text.hpp"
+#include "engine/report/explain_table.hpp"
+#include "engine/report/screen_text.hpp"
+#include "engine/report/tune_text.hpp"
+#include "engine/screen/request.hpp"
+#include "engine/screen/tune.hpp"
+#include "python/arguments.hpp"
+#include "python/arrays.hpp"
+#include "python/errors.hpp"
+#include "python/temporary_directory.hpp"
+
+namespace mountscreen::python {
+
+namespace py = pybind11;
+
+namespace {
+
+py::object parse_json(const std::string& text) {
+  return py::module_::import("json").attr("loads")(text);
+}
+
+std::optional<screen::RuleSource> optional_rules(py::handle value, std::string_view name) {
+  if (value.is_none()) return std::nullopt;
+  return rule_argument(value, fmt::format("<{}>", name), name);
+}
+
+py::dict run_screening(std::vector<screen::RuleSource> rules, py::handle data_arg,
+                       std::optional<double> limit, py::handle limit_from, double percentile,
+                       py::handle sets, bool explain, std::optional<int> threads) {
+  apply_sets(sets, rules);
+  const DataArgument data_source = data_argument(data_arg);
+  screen::Request request;
+  request.rules = std::move(rules);
+  request.limit = limit;
+  request.limit_from = optional_rules(limit_from, "limit_from");
+  request.percentile = percentile;
+  request.per_row_detail = explain;
+  request.keep_rows = explain;
+  Diagnostics warnings;
+  std::string json;
+  std::optional<io::Table> rows;
+  {
+    py::gil_scoped_release release;
+    exec::Executor executor(threads.value_or(0));
+    request.executor = &executor;
+    const io::Dataset data = data_source.open(&executor, &warnings);
+    const screen::Result result = screen::run(request, data);
+    json = report::render_json(result.run.report);
+    if (explain) rows.emplace(report::explain_table(result.set_pointers(), result.run, data));
+  }
+  warn(warnings);
+  py::dict out = parse_json(json);
+  if (rows) out["rows"] = table_to_python(std::move(*rows));
+  return out;
+}
+
+py::dict screen_one(py::handle rules, py::handle data, std::optional<double> limit,
+                    py::handle limit_from, double percentile, py::handle sets, bool explain,
+                    std::optional<int> threads) {
+  return run_screening({rule_argument(rules, "<rules>", "rules")}, data, limit, limit_from,
+                       percentile, sets, explain, threads);
+}
+
+py::dict compare(const py::sequence& rules, py::handle data, std::optional<double> limit,
+                 py::handle limit_from, double percentile, py::handle sets, bool explain,
+                 std::optional<int> threads) {
+  if (py::isinstance<py::str>(rules)) throw py::type_error("compare: rules is a list of rule sets");
+  std::vector<screen::RuleSource> sources;
+  for (std::size_t i = 0; i < rules.size(); ++i) {
+    sources.push_back(rule_argument(rules[i], fmt::format("<rules {}>", i + 1), "rules"));
+  }
+  return run_screening(std::move(sources), data, limit, limit_from, percentile, sets, explain,
+                       threads);
+}
+
+[[noreturn]] void bad_tune(std::string message, std::string hint) {
+  Diagnostic d;
+  d.code = "tune-bad-option";
+  d.message = std::move(message);
+  d.hint = std::move(hint);
+  throw InputError(std::move(d));
+}
+
+py::dict tune(py::handle rules, py::handle data_arg, const std::string& param, bool min_rpi,
+              py::handle match_switchover, py::handle match_included,
+              std::optional<std::int64_t> included, std::optional<std::pair<double, double>> range,
+              std::optional<std::tuple<std::string, double, double, int>> scan, py::handle sets,
+              std::optional<double> limit, py::handle limit_from, double percentile,
+              std::optional<int> threads) {
+  screen::TuneSpec spec;
+  std::vector<screen::RuleSource> sources{rule_argument(rules, "<rules>", "rules")};
+  apply_sets(sets, sources);
+  spec.rules = std::move(sources.front());
+  spec.param = param;
+  if (range) {
+    if (!(range->first <= range->second)) {
+      bad_tune(
+          fmt::format("range ({}, {}) is not (LO, HI) with LO <= HI", range->first, range->second),
+          "e.g. range=(0, 200)");
+    }
+    spec.range = range;
+  }
+  if (scan) {
+    const auto& [name, lo, hi, steps] = *scan;
+    if (steps < 1) bad_tune("scan needs at least one step", "e.g. scan=(\"m\", 1000, 1500, 11)");
+    spec.scan_param = name;
+    spec.scan_lo = lo;
+    spec.scan_hi = hi;
+    spec.scan_steps = steps;
+  }
+  const int goals = (min_rpi ? 1 : 0) + (match_switchover.is_none() ? 0 : 1) +
+                    (match_included.is_none() ? 0 : 1) + (included ? 1 : 0);
+  if (goals != 1) {
+    bad_tune("give exactly one goal",
+             "min_rpi=True, match_switchover=REF, match_included=REF or included=N");
+  }
+  if (min_rpi) {
+    spec.goal.kind = screen::TuneGoal::Kind::min_rpi;
+  } else if (included) {
+    spec.goal.included = *included;
+    spec.goal.asked = fmt::format("included={}", *included);
+  } else {
+    const bool by_inclusion = !match_included.is_none();
+    spec.goal.match = rule_argument(by_inclusion ? match_included : match_switchover, "<reference>",
+                                    by_inclusion ? "match_included" : "match_switchover");
+    spec.goal.asked = by_inclusion ? "match_included" : "match_switchover";
+  }
+  spec.limit = limit;
+  spec.limit_from = optional_rules(limit_from, "limit_from");
+  spec.percentile = percentile;
+  const DataArgument data_source = data_argument(data_arg);
+  Diagnostics warnings;
+  std::string json;
+  {
+    py::gil_scoped_release release;
+    exec::Executor executor(threads.value_or(0));
+    spec.executor = &executor;
+    const io::Dataset data = data_source.open(&executor, &warnings);
+    json = report::render_json(screen::tune(spec, data));
+  }
+  warn(warnings);
+  return parse_json(json);
+}
+
+// The CLI's discovery options (engine/cli/discover_options.hpp), as keyword arguments.
+struct DiscoverArguments {
+  discover::Inclusion inclusion;
+  discover::LimitChoice limit;
+  std::string metric;
+  discover::Objective objective = discover::Objective::switch_over;
+  bool params = false;
+};
+
+DiscoverArguments discover_arguments(py::handle match_included,
+                                     std::optional<std::int64_t> included,
+                                     std::optional<double> fraction, std::optional<double> limit,
+                                     py::handle limit_from, double percentile,
+                                     const std::string& metric, const std::string& objective,
+                                     bool params) {
+  DiscoverArguments a;
+  if (!match_included.is_none())
+    a.inclusion.reference = path_argument(match_included, "match_included");
+  a.inclusion.included = included;
+  a.inclusion.fraction = fraction;
+  a.limit.value = limit;
+  if (!limit_from.is_none()) a.limit.from = path_argument(limit_from, "limit_from");
+  a.limit.percentile = percentile;
+  a.metric = metric;
+  if (objective != "switch-over" && objective != "limit") {
+    Diagnostic d;
+    d.code = "discover-bad-option";
+    d.message = fmt::format("objective '{}' is neither switch-over nor limit", objective);
+    d.hint = "objective=\"switch-over\" (the default) or objective=\"limit\"";
+    throw InputError(std::move(d));
+  }
+  a.objective =
+      objective == "limit" ? discover::Objective::limit : discover::Objective::switch_over;
+  a.params = params;
+  return a;
+}
+
+py::dict rank(py::handle data_arg, py::handle match_included, std::optional<std::int64_t> included,
+              std::optional<double> fraction, std::optional<double> limit, py::handle limit_from,
+              double percentile, const std::string& metric, const std::string& objective,
+              bool params, std::size_t top, std::optional<int> threads) {
+  const DiscoverArguments a = discover_arguments(match_included, included, fraction, limit,
+                                                 limit_from, percentile, metric, objective, params);
+  const DataArgument data_source = data_argument(data_arg);
+  std::string json;
+  {
+    py::gil_scoped_release release;
+    exec::Executor executor(threads.value_or(0));
+    const io::Dataset data = data_source.open(&executor, nullptr);
+    discover::RankRequest req;
+    req.target = discover::resolve_target(data, a.inclusion, a.limit, a.metric);
+    req.params = a.params;
+    req.objective = a.objective;
+    req.executor = &executor;
+    json = report::render_json(discover::rank(data, req), top);
+  }
+  return parse_json(json);
+}
+
+py::dict suggest(py::handle data_arg, py::handle match_included,
+                 std::optional<std::int64_t> included, std::optional<double> limit,
+                 py::handle limit_from, double percentile, const std::string& metric,
+                 const std::string& objective, bool params, std::size_t top, int terms,
+                 double holdout, std::uint64_t seed, int bootstrap, std::size_t candidates,
+                 py::handle out, std::optional<int> threads) {
+  const DiscoverArguments a = discover_arguments(match_included, included, std::nullopt, limit,
+                                                 limit_from, percentile, metric, objective, params);
+  if (!(holdout >= 0.0 && holdout < 1.0)) {
+    Diagnostic d;
+    d.code = "discover-bad-option";
+    d.message = fmt::format("holdout {} is outside [0, 1)", holdout);
+    d.hint = "e.g. holdout=0.3";
+    throw InputError(std::move(d));
+  }
+  const std::string out_path = out.is_none() ? std::string() : path_argument(out, "out");
+  const DataArgument data_source = data_argument(data_arg);
+  std::string json;
+  {
+    py::gil_scoped_release release;
+    exec::Executor executor(threads.value_or(0));
+    const io::Dataset data = data_source.open(&executor, nullptr);
+    discover::SuggestRequest req;
+    req.target = discover::resolve_target(data, a.inclusion, a.limit, a.metric);
+    req.params = a.params;
+    req.objective = a.objective;
+    req.top_k = top;
+    req.terms = terms;
+    req.holdout = holdout;
+    req.seed = seed;
+    req.bootstrap = bootstrap;
+    req.candidates = candidates;
+    req.executor = &executor;
+    req.command = "mountscreen.suggest(" + data.path() + ", ...)";
+    std::optional<TemporaryDirectory> dir;
+    if (out_path.empty()) dir.emplace();
+    req.rule_path = out_path.empty() ? dir->file("suggested.req") : out_path;
+    json = report::render_json(discover::suggest(data, req));
+  }
+  return parse_json(json);
+}
+
+}  // namespace
+
+void register_screening(py::module_& m) {
+  m.def("screen", &screen_one, py::arg("rules"), py::arg("data"), py::kw_only(),
+        py::arg("limit") = py::none(), py::arg("limit_from") = py::none(),
+        py::arg("percentile") = 95.0, py::arg("sets") = py::none(), py::arg("explain") = false,
+        py::arg("threads") = py::none(),
+        "Screens a dataset with a rule set: the dict `screen RULES DATA --format json` prints; "
+        "explain=True adds 'rows', the --explain table as arrays.");
+  m.def("compare", &compare, py::arg("rules"), py::arg("data"), py::kw_only(),
+        py::arg("limit") = py::none(), py::arg("limit_from") = py::none(),
+        py::arg("percentile") = 95.0, py::arg("sets") = py::none(), py::arg("explain") = false,
+        py::arg("threads") = py::none(),
+        "Compares rule sets (a list) on one dataset: the dict `screen compare ... --format json` "
+        "prints.");
+  m.def("tune", &tune, py::arg("rules"), py::arg("data"), py::arg("param"), py::kw_only(),
+        py::arg("min_rpi") = false, py::arg("match_switchover") = py::none(),
+        py::arg("match_included") = py::none(), py::arg("included") = py::none(),
+        py::arg("range") = py::none(), py::arg("scan") = py::none(), py::arg("sets") = py::none(),
+        py::arg("limit") = py::none(), py::arg("limit_from") = py::none(),
+        py::arg("percentile") = 95.0, py::arg("threads") = py::none(),
+        "Finds the value of a param that meets one goal: the dict `screen tune --format json` "
+        "prints.");
+  m.def("rank", &rank, py::arg("data"), py::kw_only(), py::arg("match_included") = py::none(),
+        py::arg("included") = py::none(), py::arg("fraction") = py::none(),
+        py::arg("limit") = py::none(), py::arg("limit_from") = py::none(),
+        py::arg("percentile") = 95.0, py::arg("metric") = "VDV",
+        py::arg("objective") = "switch-over", py::arg("params") = false, py::arg("top") = 20,
+        py::arg("threads") = py::none(),
+        "Ranks every quantity by its best single limit: the dict `screen rank --format json` "
+        "prints.");
+  m.def("suggest", &suggest, py::arg("data"), py::kw_only(), py::arg("match_included") = py::none(),
+        py::arg("included") = py::none(), py::arg("limit") = py::none(),
+        py::arg("limit_from") = py::none(), py::arg("percentile") = 95.0, py::arg("metric") = "VDV",
+        py::arg("objective") = "switch-over", py::arg("params") = false, py::arg("top") = 40,
+        py::arg("terms") = 1, py::arg("holdout") = 0.3, py::arg("seed") = 1,
+        py::arg("bootstrap") = 200, py::arg("candidates") = 10, py::arg("out") = py::none(),
+        py::arg("threads") = py::none(),
+        "Searches a line requirement over pairs of quantities, checked on held-out rows: the dict "
+        "`screen suggest --format json` prints; out= also writes the winner as a rule file.");
+}
+
+}  // namespace mountscreen::python
