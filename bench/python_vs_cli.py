@@ -59,12 +59,17 @@ def bench_screen(screen, rows, repeat, work):
     def module():
         return mountscreen.screen(RULES, arrays, limit_from=RULES)
 
-    assert cli() == module(), "the module's result differs from the CLI's"
+    def figures(result):  # all but the data's name and how its file was read
+        return {k: v for k, v in result.items() if k not in ("dataset", "scan")}
+
+    assert figures(cli()) == figures(module()), "the module's result differs from the CLI's"
     t_cli, t_py = [], []
     for _ in range(repeat):  # interleaved, so that a change of load hits both sides
         t_cli.append(best_of(cli, 1))
         t_py.append(best_of(module, 1))
     c, p = min(t_cli), min(t_py)
+    print(f"load {os.getloadavg()[0]:.2f}; medians: CLI {sorted(t_cli)[len(t_cli) // 2] * 1e3:.1f} ms, "
+          f"module {sorted(t_py)[len(t_py) // 2] * 1e3:.1f} ms")
     print(f"screen  {rows} rows: CLI (Parquet, process included) {c * 1e3:.1f} ms = {rows / c:,.0f} rows/s; "
           f"module (NumPy arrays) {p * 1e3:.1f} ms = {rows / p:,.0f} rows/s; module/CLI time {p / c:.3f}")
 

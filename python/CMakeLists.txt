@@ -20,9 +20,11 @@ target_link_libraries(mountscreen_python PRIVATE
   mountscreen_analysis mountscreen_generate mountscreen_screen mountscreen_discover mountscreen_report mountscreen_io mountscreen_diag mountscreen_exec
   mountscreen_toml mountscreen_fmt mountscreen_options)
 target_compile_definitions(mountscreen_python PRIVATE MOUNTSCREEN_VERSION="${PROJECT_VERSION}")
-# Only PyInit__mountscreen is exported: the engine's and the codecs' symbols (linked from
-# static archives) stay inside, so they cannot clash with another extension's.
-target_link_options(mountscreen_python PRIVATE -Wl,--exclude-libs,ALL)
+# Only PyInit__mountscreen is exported (exports.map): the engine's and the codecs' symbols
+# (linked from static archives) stay inside, so they cannot clash with another extension's.
+target_link_options(mountscreen_python PRIVATE
+  -Wl,--exclude-libs,ALL -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
+set_property(TARGET mountscreen_python APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
 
 set(MOUNTSCREEN_PYTHON_SOURCES __init__.py)
 set(MOUNTSCREEN_PYTHON_COPIES)

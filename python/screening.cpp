@@ -194,26 +194,36 @@ DiscoverArguments discover_arguments(py::handle match_included,
   return a;
 }
 
-py::dict rank(py::handle data_arg, py::handle match_included, std::optional<std::int64_t> included,
-              std::optional<double> fraction, std::optional<double> limit, py::handle limit_from,
-              double percentile, const std::string& metric, const std::string& objective,
-              bool params, std::size_t top, std::optional<int> threads) {
-  const DiscoverArguments a = discover_arguments(match_included, included, fraction, limit,
-                                                 limit_from, percentile, metric, objective, params);
+// Runs `search(data, request)` without the GIL, the request's target, params, objective
+// and executor filled from `a` as the CLI fills them; returns the JSON it renders, parsed.
+template <class Request, class Search>
+py::dict run_discovery(py::handle data_arg, const DiscoverArguments& a, std::optional<int> threads,
+                       Request request, Search&& search) {
   const DataArgument data_source = data_argument(data_arg);
   std::string json;
   {
     py::gil_scoped_release release;
     exec::Executor executor(threads.value_or(0));
     const io::Dataset data = data_source.open(&executor, nullptr);
-    discover::RankRequest req;
-    req.target = discover::resolve_target(data, a.inclusion, a.limit, a.metric);
-    req.params = a.params;
-    req.objective = a.objective;
-    req.executor = &executor;
-    json = report::render_json(discover::rank(data, req), top);
+    request.target = discover::resolve_target(data, a.inclusion, a.limit, a.metric);
+    request.params = a.params;
+    request.objective = a.objective;
+    request.executor = &executor;
+    json = search(data, request);
   }
   return parse_json(json);
+}
+
+py::dict rank(py::handle data_arg, py::handle match_included, std::optional<std::int64_t> included,
+              std::optional<double> fraction, std::optional<double> limit, py::handle limit_from,
+              double percentile, const std::string& metric, const std::string& objective,
+              bool params, std::size_t top, std::optional<int> threads) {
+  const DiscoverArguments a = discover_arguments(match_included, included, fraction, limit,
+                                                 limit_from, percentile, metric, objective, params);
+  return run_discovery(data_arg, a, threads, discover::RankRequest{},
+                       [&](const io::Dataset& data, const discover::RankRequest& req) {
+                         return report::render_json(discover::rank(data, req), top);
+                       });
 }
 
 py::dict suggest(py::handle data_arg, py::handle match_included,
@@ -232,30 +242,22 @@ py::dict suggest(py::handle data_arg, py::handle match_included,
     throw InputError(std::move(d));
   }
   const std::string out_path = out.is_none() ? std::string() : path_argument(out, "out");
-  const DataArgument data_source = data_argument(data_arg);
-  std::string json;
-  {
-    py::gil_scoped_release release;
-    exec::Executor executor(threads.value_or(0));
-    const io::Dataset data = data_source.open(&executor, nullptr);
-    discover::SuggestRequest req;
-    req.target = discover::resolve_target(data, a.inclusion, a.limit, a.metric);
-    req.params = a.params;
-    req.objective = a.objective;
-    req.top_k = top;
-    req.terms = terms;
-    req.holdout = holdout;
-    req.seed = seed;
-    req.bootstrap = bootstrap;
-    req.candidates = candidates;
-    req.executor = &executor;
-    req.command = "mountscreen.suggest(" + data.path() + ", ...)";
-    std::optional<TemporaryDirectory> dir;
-    if (out_path.empty()) dir.emplace();
-    req.rule_path = out_path.empty() ? dir->file("suggested.req") : out_path;
-    json = report::render_json(discover::suggest(data, req));
-  }
-  return parse_json(json);
+  discover::SuggestRequest request;
+  request.top_k = top;
+  request.terms = terms;
+  request.holdout = holdout;
+  request.seed = seed;
+  request.bootstrap = bootstrap;
+  request.candidates = candidates;
+  return run_discovery(data_arg, a, threads, std::move(request),
+                       [&](const io::Dataset& data, discover::SuggestRequest& req) {
+                         req.command = "mountscreen.suggest(" + data.path() + ", ...)";
+                         // Without out=, the winner is written where it is removed after.
+                         std::optional<TemporaryDirectory> dir;
+                         if (out_path.empty()) dir.emplace();
+                         req.rule_path = out_path.empty() ? dir->file("suggested.req") : out_path;
+                         return report::render_json(discover::suggest(data, req));
+                       });
 }
 
 }  // namespace

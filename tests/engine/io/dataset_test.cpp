@@ -105,5 +105,44 @@ TEST(Dataset, CsvColumnsSayWhichAreNumeric) {
   EXPECT_FALSE(d.column_ranges(0, {"VDV"})[0].has_value()) << "CSV has no statistics";
 }
 
+TEST(Dataset, BorrowedColumnsAreReadInPlaceInBatches) {
+  // 7 rows in batches of 3: [0, 3), [3, 6), [6, 7); the views point into the caller's
+  // arrays (no copy), and a column without values is known but not numeric.
+  const std::vector<double> x = {0, 1, 2, 3, 4, 5, 6};
+  const std::vector<std::uint8_t> valid = {1, 1, 0, 1, 1, 1, 1};
+  const Dataset d = Dataset::from_columns(
+      "<arrays>", {{"x", x.data(), valid.data()}, {"name", nullptr, nullptr}}, x.size(), 3);
+  EXPECT_EQ(d.path(), "<arrays>");
+  EXPECT_EQ(d.num_rows(), 7);
+  ASSERT_EQ(d.num_batches(), 3u);
+  EXPECT_EQ(d.batch_rows(0), 3u);
+  EXPECT_EQ(d.batch_rows(2), 1u);
+  const std::vector<ColumnInfo> cols = d.columns();
+  ASSERT_EQ(cols.size(), 2u);
+  EXPECT_TRUE(cols[0].numeric);
+  EXPECT_FALSE(cols[1].numeric);
+  const std::vector<std::size_t> idx = d.resolve({"name", "x"});
+  BatchView view;
+  d.reserve_readers(1);
+  d.begin_view(1, 2, view);
+  d.read_column(1, idx[1], 1, view, 0);
+  EXPECT_EQ(view.rows, 3u);
+  EXPECT_EQ(view.values[1], x.data() + 3);
+  EXPECT_EQ(view.validity[1], valid.data() + 3);
+  d.read_column(1, idx[0], 0, view, 0);
+  EXPECT_TRUE(std::isnan(view.values[0][0]));
+  const DoubleBatch b = d.read(0, {"x"});
+  EXPECT_EQ(b.values[0], (std::vector<double>{0, 1, 2}));
+  EXPECT_EQ(b.validity[0], (std::vector<std::uint8_t>{1, 1, 0}));
+  EXPECT_FALSE(d.column_ranges(0, {"x"})[0].has_value()) << "memory has no statistics";
+  EXPECT_FALSE(d.value_bounds("x").has_value());
+}
+
+TEST(Dataset, NoBorrowedRowsIsOneEmptyBatch) {
+  const Dataset d = Dataset::from_columns("<arrays>", {{"x", nullptr, nullptr}}, 0);
+  EXPECT_EQ(d.num_batches(), 1u);
+  EXPECT_EQ(d.batch_rows(0), 0u);
+}
+
 }  // namespace
 }  // namespace mountscreen::io

@@ -127,5 +127,31 @@ TEST_F(RequestTest, ErrorsInRuleTextCarryTheGivenNameAndPosition) {
   }
 }
 
+TEST(AssignSettings, PlainNamesGoToTheRuleSetsThatDeclareThemQualifiedOnesToOne) {
+  const std::vector<RuleSource> rules = {
+      text("a.req", "param q = 1\nparam m = 2\nrequire r: x <= q\n"),
+      text("dir/b.req", "param q = 3\nrequire r: x <= q\n")};
+  const auto o = assign_settings({{"", "m", 5.0, "m=5"},      // only a.req declares m
+                                  {"", "q", 7.0, "q=7"},      // both declare q
+                                  {"b", "q", 9.0, "b:q=9"}},  // b.req by its stem wins
+                                 rules);
+  ASSERT_EQ(o.size(), 2u);
+  EXPECT_EQ(o[0], (std::map<std::string, double>{{"m", 5.0}, {"q", 7.0}}));
+  EXPECT_EQ(o[1], (std::map<std::string, double>{{"q", 9.0}}));
+  // A name no rule set declares goes to all of them (binding reports unknown-param).
+  const auto all = assign_settings({{"", "z", 1.0, "z=1"}}, rules);
+  EXPECT_EQ(all[0].count("z") + all[1].count("z"), 2u);
+}
+
+TEST(AssignSettings, AFileNamingNoRuleSetIsBadSet) {
+  const std::vector<RuleSource> rules = {text("a.req", "param q = 1\nrequire r: x <= q\n")};
+  try {
+    assign_settings({{"c", "q", 1.0, "c:q=1"}}, rules);
+    FAIL() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.diagnostics().items().front().code, "bad-set");
+  }
+}
+
 }  // namespace
 }  // namespace mountscreen::screen
