@@ -12,12 +12,12 @@
 #include <string>
 
 #include "engine/cli/commands.hpp"
-#include "engine/io/table_output.hpp"
 #include "engine/diag/diagnostic.hpp"
 #include "engine/io/csv/csv_reader.hpp"
 #include "engine/io/csv/csv_writer.hpp"
 #include "engine/io/parquet/reader.hpp"
 #include "engine/io/parquet/writer.hpp"
+#include "engine/io/table_output.hpp"
 
 namespace mountscreen::cli {
 

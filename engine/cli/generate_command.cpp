@@ -10,9 +10,9 @@
 #include <string>
 
 #include "engine/cli/commands.hpp"
-#include "engine/io/table_output.hpp"
 #include "engine/generate/generator.hpp"
 #include "engine/io/atomic_file.hpp"
+#include "engine/io/table_output.hpp"
 #include "engine/model/setup_file.hpp"
 
 namespace mountscreen::cli {

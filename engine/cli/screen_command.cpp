@@ -15,9 +15,9 @@
 
 #include "engine/cli/commands.hpp"
 #include "engine/cli/one_setup.hpp"
-#include "engine/io/table_output.hpp"
 #include "engine/cli/screen_options.hpp"
 #include "engine/io/atomic_file.hpp"
+#include "engine/io/table_output.hpp"
 #include "engine/report/explain_table.hpp"
 #include "engine/report/report.hpp"
 #include "engine/report/screen_text.hpp"

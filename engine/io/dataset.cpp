@@ -68,8 +68,8 @@ Dataset Dataset::open(const std::string& path, exec::Executor* executor, Diagnos
   return Dataset(std::move(impl));
 }
 
-Dataset Dataset::from_columns(std::string name, std::vector<BorrowedColumn> columns, std::size_t rows,
-                              std::size_t batch_rows) {
+Dataset Dataset::from_columns(std::string name, std::vector<BorrowedColumn> columns,
+                              std::size_t rows, std::size_t batch_rows) {
   auto impl = std::make_unique<Impl>();
   impl->path = std::move(name);
   impl->borrowed = std::move(columns);
@@ -106,7 +106,8 @@ std::int64_t Dataset::num_rows() const {
 
 std::size_t Dataset::num_batches() const {
   if (impl_->borrowed) {  // one (empty) batch for no rows, as a CSV file without rows
-    return std::max<std::size_t>(1, (impl_->borrowed_rows + impl_->borrowed_batch - 1) / impl_->borrowed_batch);
+    return std::max<std::size_t>(
+        1, (impl_->borrowed_rows + impl_->borrowed_batch - 1) / impl_->borrowed_batch);
   }
   return impl_->parquet ? impl_->parquet->num_row_groups() : 1;
 }
@@ -122,7 +123,9 @@ std::vector<std::pair<std::string, std::string>> Dataset::metadata() const {
 std::size_t Dataset::batch_rows(std::size_t b) const {
   if (impl_->borrowed) {
     const std::size_t begin = b * impl_->borrowed_batch;
-    return begin >= impl_->borrowed_rows ? 0 : std::min(impl_->borrowed_batch, impl_->borrowed_rows - begin);
+    return begin >= impl_->borrowed_rows
+               ? 0
+               : std::min(impl_->borrowed_batch, impl_->borrowed_rows - begin);
   }
   return impl_->parquet ? static_cast<std::size_t>(impl_->parquet->row_group_rows(b)) : impl_->csv->num_rows;
 }
@@ -174,8 +177,10 @@ std::vector<std::size_t> Dataset::resolve(const std::vector<std::string>& names)
   if (impl_->borrowed) {
     const std::vector<BorrowedColumn>& cols = *impl_->borrowed;
     for (const std::string& n : names) {
-      const auto it = std::find_if(cols.begin(), cols.end(), [&](const BorrowedColumn& c) { return c.name == n; });
-      if (it == cols.end()) throw std::logic_error(fmt::format("column '{}' not in the dataset", n));
+      const auto it = std::find_if(cols.begin(), cols.end(),
+                                   [&](const BorrowedColumn& c) { return c.name == n; });
+      if (it == cols.end())
+        throw std::logic_error(fmt::format("column '{}' not in the dataset", n));
       out.push_back(static_cast<std::size_t>(it - cols.begin()));
     }
     return out;

@@ -1,6 +1,6 @@
 // A dataset as the screening engine sees it: a Parquet file (or directory of part
-// files), a CSV file or columns in memory (from_columns), read batch by batch (one Parquet row group at a time) with
-// only the requested columns, every numeric column as doubles plus validity.
+// files), a CSV file or columns in memory (from_columns), read batch by batch (one Parquet row
+// group at a time) with only the requested columns, every numeric column as doubles plus validity.
 #pragma once
 
 #include <cstdint>
@@ -76,8 +76,8 @@ class Dataset {
   // memory must stay unchanged and alive as long as the dataset. `name` is what
   // path() returns (reports show it). There are no statistics: column_ranges() and
   // value_bounds() know nothing.
-  static Dataset from_columns(std::string name, std::vector<BorrowedColumn> columns, std::size_t rows,
-                              std::size_t batch_rows = kBorrowedBatchRows);
+  static Dataset from_columns(std::string name, std::vector<BorrowedColumn> columns,
+                              std::size_t rows, std::size_t batch_rows = kBorrowedBatchRows);
   Dataset(Dataset&&) noexcept;
   Dataset& operator=(Dataset&&) noexcept;
   ~Dataset();

@@ -154,7 +154,8 @@ io::Table explain_table(const std::vector<const expr::RuleSet*>& sets, const scr
     out.columns.push_back(std::move(col));
   }
   explain_batches(sets, run, data, out.schema(), [&](const io::Table& t) {
-    for (std::size_t c = 0; c < t.columns.size(); ++c) io::append_rows(out.columns[c], t.columns[c]);
+    for (std::size_t c = 0; c < t.columns.size(); ++c)
+      io::append_rows(out.columns[c], t.columns[c]);
     out.num_rows += t.num_rows;
   });
   return out;

@@ -44,8 +44,8 @@ std::size_t file_named(const std::string& name, const std::vector<RuleSource>& r
 
 }  // namespace
 
-std::vector<std::map<std::string, double>> assign_settings(const std::vector<ParamSetting>& settings,
-                                                           const std::vector<RuleSource>& rules) {
+std::vector<std::map<std::string, double>> assign_settings(
+    const std::vector<ParamSetting>& settings, const std::vector<RuleSource>& rules) {
   std::vector<std::map<std::string, double>> plain(rules.size()), qualified(rules.size());
   std::vector<std::set<std::string>> declared;
   if (!settings.empty()) {

@@ -52,8 +52,8 @@ struct ParamSetting {
 // rule set FILE names (as given, its file name or its stem; InputError bad-set for none
 // or several), a plain one to every rule set that declares the param, or to all when
 // none does (binding then reports unknown-param). FILE-qualified settings win.
-std::vector<std::map<std::string, double>> assign_settings(const std::vector<ParamSetting>& settings,
-                                                           const std::vector<RuleSource>& rules);
+std::vector<std::map<std::string, double>> assign_settings(
+    const std::vector<ParamSetting>& settings, const std::vector<RuleSource>& rules);
 
 // Throws InputError: every diagnostic of a rule file that does not parse or bind (with
 // its text), `metric-mismatch` for rule sets with different metrics, `no-rules` for
