@@ -54,3 +54,29 @@ def test_bad_overrides_are_input_errors():
     with pytest.raises(mountscreen.InputError) as caught:
         mountscreen.generate(NOMINAL, n=10, out="x.xlsx")
     assert caught.value.diagnostics[0]["code"] == "unknown-output-format"
+
+
+def test_other_python_threads_run_while_the_engine_works():
+    # The call releases the GIL: this thread keeps running while generate works in
+    # another. Holding it, no tick of this thread could fall inside the call.
+    import threading
+    import time
+
+    span = []
+
+    def work():
+        t0 = time.perf_counter()
+        data = mountscreen.generate(NOMINAL, n=20000, threads=1)
+        span.extend([t0, time.perf_counter(), len(data["id"])])
+
+    worker = threading.Thread(target=work)
+    worker.start()
+    ticks = []
+    while worker.is_alive():
+        ticks.append(time.perf_counter())
+        time.sleep(0.001)
+    worker.join()
+    t0, t1, rows = span
+    assert rows == 20000 and t1 - t0 > 0.1
+    inside = [t for t in ticks if t0 + 0.02 < t < t1 - 0.02]
+    assert len(inside) > 10, f"{len(inside)} ticks of this thread during a {t1 - t0:.2f} s call"
