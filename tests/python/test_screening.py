@@ -144,3 +144,23 @@ def test_bad_arguments_are_python_errors(arrays):
     with pytest.raises(mountscreen.InputError) as caught:
         mountscreen.tune(NEW, arrays, "q")
     assert caught.value.diagnostics[0]["code"] == "tune-bad-option"
+
+
+def test_contiguous_float64_arrays_are_not_copied():
+    # NumPy reports its buffers to tracemalloc: a copy of a 8 MB column would show.
+    import tracemalloc
+
+    n = 1_000_000
+    rng = np.random.default_rng(2)
+    floats = {"VDV": rng.random(n) * 500, "EA_CG_z": rng.random(n) * 100, "Coupling_TX_RY": rng.random(n) * 20}
+    ints = dict(floats, EA_CG_z=(floats["EA_CG_z"]).astype(np.int64))
+
+    def peak(data):
+        tracemalloc.start()
+        mountscreen.screen(BENCHMARK, data, limit=380)
+        _, top = tracemalloc.get_traced_memory()
+        tracemalloc.stop()
+        return top
+
+    assert peak(floats) < 1_000_000
+    assert peak(ints) >= 8 * n  # the int64 column is converted: the method sees copies
