@@ -9,14 +9,17 @@
 // equal inclusion the switch-over threshold is the metric's n-th smallest value
 // whatever the rule, so the ranking compares rules on one threshold.
 // Spearman's rho: Pearson's correlation of the average ranks of c and the metric.
-// Cost per column: a radix sort of the valid rows (thresholds and ranks from it) and
-// one counting pass.
+// Cost per column: a radix sort of the valid rows carrying the metric's positions, and
+// one pass over the sorted rows for the counts at both thresholds and the ranks.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "engine/discover/row_order.hpp"
 #include "engine/discover/table.hpp"
 #include "engine/exec/executor.hpp"
 
@@ -57,27 +60,46 @@ struct RankResult {
   std::vector<Skipped> skipped;
 };
 
-// Reads the columns in groups (memory: the metric, the ids and 16 columns at a time).
+// Reads and ranks the columns one at a time per thread (memory: the metric, its order,
+// and per thread one column and its sort, 8 + 16 bytes per row; 8 more for a column
+// with NaN where the metric has a value). Twins are compared afterwards, read again.
 RankResult rank(const io::Dataset& data, const RankRequest& request);
 
 // What every column of one ranking shares: the metric per row, the rows counted, the
-// inclusion n and the limit; the metric's average ranks and its switch-over threshold
-// over its valid rows, computed once.
+// inclusion n and the limit; the metric's order over its valid rows and its switch-over
+// threshold, computed once.
 struct RankContext {
   RankContext(const std::vector<double>& metric, RowMask mask, std::int64_t n, double limit);
   const std::vector<double>& metric;  // not owned; outlives this
   RowMask mask;
   std::int64_t n = 0;
   double limit = 0.0;
-  std::int64_t valid = 0;           // rows with a metric (in the mask)
-  double switch_over = 0.0;         // the metric's n-th smallest over them
-  std::vector<float> metric_ranks;  // per row (NaN where invalid); exact up to 2^23 rows
+  std::int64_t valid = 0;    // rows with a metric (in the mask)
+  double switch_over = 0.0;  // the metric's n-th smallest over them
+  MetricOrder order;         // the metric's order over them
+  std::int64_t bt = 0;       // of them, with metric <= switch_over
+  std::int64_t bl = 0;       // of them, with metric <= limit
+};
+
+// A column's working memory, reused from column to column (one per thread).
+struct RankScratch {
+  std::vector<std::uint64_t> items, scratch;
+  MetricOrder local;  // the metric's order over a column's own valid rows
+  std::vector<std::pair<double, std::uint64_t>> run;
+  std::vector<std::uint32_t> order;  // rows in the column's order, for the rare slow paths
 };
 
 // One column's entry, from its values per row. Empty `skipped` unless skipped (a
-// constant column, too few valid rows). The figures are counted in one pass over the
-// valid rows with screen::at_from_counts (a tie at a threshold that takes every row in
-// is measured with screen::switchover itself).
+// constant column, too few valid rows). One radix sort of the valid rows carrying
+// their metric positions, then one pass in the column's order gives the thresholds'
+// counts and Spearman's rho (screen::at_from_counts; a tie at a threshold that takes
+// every row in is measured with screen::switchover itself).
+// `bounds`: the smallest and largest non-NaN value of `values` when the caller knows
+// them (a file's statistics); they only shape the sort's keys (KeyMap), so a wrong hint
+// costs time, never the result. Without, one pass finds them.
+RankEntry rank_column(const std::string& name, const std::vector<double>& values,
+                      const RankContext& ctx, Objective objective, std::string* skipped,
+                      RankScratch& scratch, std::optional<std::pair<double, double>> bounds);
 RankEntry rank_column(const std::string& name, const std::vector<double>& values,
                       const RankContext& ctx, Objective objective, std::string* skipped);
 
