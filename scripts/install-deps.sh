@@ -13,6 +13,7 @@ packages=(
   libzstd-dev libsnappy-dev liblz4-dev libbrotli-dev zlib1g-dev
   libopenmpi-dev openmpi-bin
   python3 python3-numpy python3-scipy python3-pandas
+  pybind11-dev python3-pybind11 python3-pytest python3-dev
   chromium
 )
 # Node.js (with npm) runs the DuckDB/hyparquet interop peers. Some images ship a

@@ -13,7 +13,6 @@ add_library(mountscreen_cli OBJECT
   check_command.cpp
   inspect_command.cpp
   convert_command.cpp
-  output_format.cpp
   one_setup.cpp
   rank_command.cpp
   suggest_command.cpp)

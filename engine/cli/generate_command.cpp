@@ -13,12 +13,11 @@
 #include <string>
 
 #include "engine/cli/commands.hpp"
-#include "engine/cli/output_format.hpp"
 #include "engine/dist/launch.hpp"
 #include "engine/generate/generator.hpp"
 #include "engine/generate/parts.hpp"
 #include "engine/io/atomic_file.hpp"
-#include "engine/io/parquet/reader.hpp"
+#include "engine/io/table_output.hpp"
 #include "engine/model/setup_file.hpp"
 
 namespace mountscreen::cli {
@@ -73,19 +72,6 @@ class ProgressBar {
   Clock::time_point start_, last_;
 };
 
-// Copies the Parquet file `from` into the CSV file `to`, one row group at a time, and
-// removes `from` (also when the copy fails).
-void copy_as_csv(const std::string& from, const std::string& to) {
-  struct Remove {
-    const std::string& path;
-    ~Remove() { std::remove(path.c_str()); }
-  } remove{from};
-  const auto reader = io::parquet::ParquetReader::open(from);
-  TableOutput csv(to, TableFormat::csv, reader.schema());
-  for (std::size_t g = 0; g < reader.num_row_groups(); ++g) csv.write(reader.read_row_group(g));
-  csv.close();
-}
-
 // Defined below `run`, which hands partitioned output to it.
 int run_parts(const GenerateCliOptions& opt, const Setup& setup, const SamplingSpec& spec,
               const generate::Options& g, const std::string& out, dist::Reducer& reducer);
@@ -108,17 +94,7 @@ int run(const GenerateCliOptions& opt, dist::Reducer& reducer) {
   // Bad input fails on every rank alike: settled, so that rank 0 alone prints it.
   reducer.settled([&] {
     setup = load_setup_file(opt.setup_path);
-    spec = setup.sampling;
-    if (opt.n) {
-      if (*opt.n == 0)
-        throw InputError(
-            usage_error("-n must be at least 1", "give the number of setups to sample"));
-      spec.n = *opt.n;
-    }
-    if (opt.seed) spec.seed = *opt.seed;
-    if (opt.method == "mc") spec.method = SamplingMethod::mc;
-    if (opt.method == "lhs") spec.method = SamplingMethod::lhs;
-    if (opt.method == "sobol") spec.method = SamplingMethod::sobol;
+    spec = generate::with_overrides(setup.sampling, {opt.n, opt.seed, opt.method});
     g.end = spec.n;
     if (!opt.rows.empty()) {
       const auto colon = opt.rows.find(':');
@@ -166,12 +142,12 @@ int run(const GenerateCliOptions& opt, dist::Reducer& reducer) {
     return run_parts(opt, setup, spec, g, out, reducer);
   }
   // CSV: the Parquet dataset is generated beside the target, then copied into it.
-  const bool csv = table_format(out, "-o") == TableFormat::csv;
+  const bool csv = io::table_format(out, "-o") == io::TableFormat::csv;
   const std::string dataset = csv ? io::intermediate_path(out, "generated.parquet") : out;
 
   // Ctrl-C, SIGTERM and SIGHUP end the program and remove the temporary (main.cpp).
   const generate::Summary s = generate::generate(setup, spec, dataset, g);
-  if (csv) copy_as_csv(dataset, out);
+  if (csv) io::copy_parquet_as_csv(dataset, out);
 
   if (!opt.quiet) {
     fmt::print("wrote {} ({} [{}, {}) of {} {} setups, seed {}; {})\n", out,
