@@ -53,17 +53,8 @@ io::Table read_all(const io::parquet::ParquetReader& reader,
                    const std::vector<std::size_t>& picked) {
   std::vector<io::Table> groups;
   reader.read_row_groups(0, reader.num_row_groups(), picked, groups);
-  io::Table out;
-  if (groups.empty()) {
-    for (const std::size_t c : picked) {
-      io::Column col;
-      col.descriptor = reader.schema()[c];
-      col.values = io::make_values(col.descriptor.value_type);
-      out.columns.push_back(std::move(col));
-    }
-    return out;
-  }
-  out = std::move(groups[0]);
+  if (groups.empty()) return io::empty_table(io::project(reader.schema(), picked));
+  io::Table out = std::move(groups[0]);
   for (std::size_t g = 1; g < groups.size(); ++g) {
     for (std::size_t c = 0; c < out.columns.size(); ++c)
       io::append_rows(out.columns[c], groups[g].columns[c]);

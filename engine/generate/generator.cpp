@@ -69,9 +69,7 @@ struct ChunkLayout {
 // A worker's table of one chunk, in the dataset schema's order: sized for each
 // chunk by resize_chunk_table, which keeps the storage of the one before.
 io::Table chunk_table(const std::vector<io::ColumnDescriptor>& schema) {
-  io::Table t;
-  for (const auto& d : schema) t.columns.push_back(io::Column{d, io::make_values(d.value_type), {}});
-  return t;
+  return io::empty_table(schema);
 }
 
 void resize_chunk_table(io::Table& t, std::size_t rows) {

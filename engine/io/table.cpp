@@ -241,6 +241,14 @@ const Column* Table::find(std::string_view name) const {
   return nullptr;
 }
 
+Table empty_table(const std::vector<ColumnDescriptor>& schema) {
+  Table t;
+  t.columns.reserve(schema.size());
+  for (const ColumnDescriptor& d : schema)
+    t.columns.push_back(Column{d, make_values(d.value_type), {}});
+  return t;
+}
+
 std::vector<ColumnDescriptor> Table::schema() const {
   std::vector<ColumnDescriptor> out;
   out.reserve(columns.size());

@@ -202,6 +202,9 @@ struct Table {
 };
 using ColumnBatch = Table;
 
+// A table of no rows with the columns of `schema`, each with its storage type's values.
+Table empty_table(const std::vector<ColumnDescriptor>& schema);
+
 // Appends the rows of `src` to `dst` (same value type): all, or rows [begin, end).
 void append_rows(Column& dst, const Column& src);
 void append_rows(Column& dst, const Column& src, std::size_t begin, std::size_t end);

@@ -5,19 +5,16 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "engine/report/json_number.hpp"
 #include "engine/report/screen_text.hpp"
 
 namespace mountscreen::report {
 
 namespace {
 
-nlohmann::ordered_json number(double v) {
-  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
-}
-
 nlohmann::ordered_json at_json(const std::optional<screen::AtThreshold>& a) {
   if (!a) return {{"value", nullptr}, {"RPI", nullptr}};
-  return {{"value", number(a->threshold)}, {"RPI", number(a->rpi)}};
+  return {{"value", json_number(a->threshold)}, {"RPI", json_number(a->rpi)}};
 }
 
 std::string fixed(double v, int digits) {
@@ -33,7 +30,7 @@ nlohmann::ordered_json head_json(const Result& r) {
   j["n_rows"] = r.n_rows;
   j["n_included"] = r.target.n;
   j["inclusion"] = r.target.n_source;
-  j["limit"] = {{"value", number(r.target.limit)}, {"source", r.target.limit_source}};
+  j["limit"] = {{"value", json_number(r.target.limit)}, {"source", r.target.limit_source}};
   j["objective"] = discover::objective_name(r.objective);
   return j;
 }
@@ -51,11 +48,11 @@ std::string render_json(const discover::RankResult& r, std::size_t top) {
     cols.push_back({{"column", e.column},
                     {"twins", e.twins},
                     {"direction", e.direction},
-                    {"threshold", number(e.threshold)},
+                    {"threshold", json_number(e.threshold)},
                     {"n_included", f.counts.included},
                     {"switch_over", at_json(so)},
                     {"limit", at_json(f.limit)},
-                    {"spearman", number(e.spearman)}});
+                    {"spearman", json_number(e.spearman)}});
   }
   auto& sk = j["skipped"] = nlohmann::ordered_json::array();
   for (const auto& s : r.skipped) sk.push_back({{"column", s.column}, {"reason", s.reason}});
@@ -105,12 +102,12 @@ nlohmann::ordered_json figures_json(const discover::Figures& f) {
   j["n_valid"] = f.counts.valid;
   j["n_included"] = f.counts.included;
   if (f.switch_over.defined)
-    j["switch_over"] = {{"value", number(f.switch_over.at.threshold)},
-                        {"RPI", number(f.switch_over.at.rpi)}};
+    j["switch_over"] = {{"value", json_number(f.switch_over.at.threshold)},
+                        {"RPI", json_number(f.switch_over.at.rpi)}};
   else
     j["switch_over"] = {{"value", nullptr}, {"RPI", nullptr}, {"reason", f.switch_over.reason}};
   if (f.limit)
-    j["limit"] = {{"value", number(f.limit->threshold)}, {"RPI", number(f.limit->rpi)}};
+    j["limit"] = {{"value", json_number(f.limit->threshold)}, {"RPI", json_number(f.limit->rpi)}};
   else
     j["limit"] = {{"value", nullptr}, {"RPI", nullptr}};
   return j;
@@ -118,7 +115,7 @@ nlohmann::ordered_json figures_json(const discover::Figures& f) {
 
 nlohmann::ordered_json interval_json(const std::optional<discover::Interval>& i) {
   if (!i) return nullptr;
-  return nlohmann::ordered_json::array({number(i->lo), number(i->hi)});
+  return nlohmann::ordered_json::array({json_number(i->lo), json_number(i->hi)});
 }
 
 }  // namespace

@@ -9,8 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/expr/reference.hpp"
-#include "engine/io/csv/csv_writer.hpp"
-#include "engine/io/parquet/writer.hpp"
+#include "engine/io/table_output.hpp"
 
 namespace mountscreen::report {
 
@@ -69,13 +68,7 @@ void explain_batches(const std::vector<const expr::RuleSet*>& sets, const screen
   std::size_t row0 = 0;
   std::vector<double> values;
   for (std::size_t b = 0; b < data.num_batches(); ++b) {
-    io::Table t;
-    for (const auto& d : schema) {
-      io::Column col;
-      col.descriptor = d;
-      col.values = io::make_values(d.value_type);
-      t.columns.push_back(std::move(col));
-    }
+    io::Table t = io::empty_table(schema);
     std::size_t c0 = 3;  // the first column of the current rule set's group
     for (std::size_t k = 0; k < sets.size(); ++k) {
       const expr::RuleSet& rs = *sets[k];
@@ -123,37 +116,17 @@ void explain_batches(const std::vector<const expr::RuleSet*>& sets, const screen
 void write_explain(const std::string& path, const std::vector<const expr::RuleSet*>& sets,
                    const screen::ScreenRun& run, const io::Dataset& data) {
   const std::vector<io::ColumnDescriptor> schema = explain_schema(sets);
-  std::optional<io::parquet::ParquetWriter> parquet;
-  std::optional<io::csv::CsvWriter> csv;
-  if (io::csv::is_csv_path(path)) {
-    csv.emplace(path, schema);
-  } else {
-    parquet.emplace(path, schema);
-  }
-  explain_batches(sets, run, data, schema, [&](const io::Table& t) {
-    if (csv) {
-      csv->write(t);
-    } else {
-      parquet->write(t);
-    }
-  });
-  if (csv) {
-    csv->close();
-  } else {
-    parquet->close();
-  }
+  io::TableOutput out(
+      path, io::csv::is_csv_path(path) ? io::TableFormat::csv : io::TableFormat::parquet, schema);
+  explain_batches(sets, run, data, schema, [&](const io::Table& t) { out.write(t); });
+  out.close();
 }
 
 io::Table explain_table(const std::vector<const expr::RuleSet*>& sets, const screen::ScreenRun& run,
                         const io::Dataset& data) {
-  io::Table out;
-  for (const auto& d : explain_schema(sets)) {
-    io::Column col;
-    col.descriptor = d;
-    col.values = io::make_values(d.value_type);
-    out.columns.push_back(std::move(col));
-  }
-  explain_batches(sets, run, data, out.schema(), [&](const io::Table& t) {
+  const std::vector<io::ColumnDescriptor> schema = explain_schema(sets);
+  io::Table out = io::empty_table(schema);
+  explain_batches(sets, run, data, schema, [&](const io::Table& t) {
     for (std::size_t c = 0; c < t.columns.size(); ++c)
       io::append_rows(out.columns[c], t.columns[c]);
     out.num_rows += t.num_rows;

@@ -18,6 +18,7 @@
 #include "engine/diag/diagnostic.hpp"
 #include "engine/diag/suggest.hpp"
 #include "engine/expr/reference.hpp"
+#include "engine/report/json_number.hpp"
 #include "report_page.hpp"
 
 namespace mountscreen::report {
@@ -78,8 +79,6 @@ double median_abs(std::vector<double> v) {
   std::nth_element(v.begin(), mid, v.end());
   return *mid > 0.0 ? *mid : 1.0;
 }
-
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 std::string base64(const std::vector<std::uint8_t>& bytes) {
   static constexpr char kAlphabet[] =
@@ -476,7 +475,7 @@ std::string render_html(const screen::ScreenRun& run, const std::vector<const ex
   model["metric"] = metric;
   model["dataset"] = run.report.dataset;
   model["rows"] = run.report.rows;
-  model["limit"] = {{"value", num(run.report.limit)}, {"source", run.report.limit_source}};
+  model["limit"] = {{"value", json_number(run.report.limit)}, {"source", run.report.limit_source}};
   model["bins"] = {{"start", start}, {"step", step}, {"count", nbins}, {"all", all}};
   model["max_points"] = options.max_points;
   model["rule_sets"] = json::array();
@@ -497,7 +496,8 @@ std::string render_html(const screen::ScreenRun& run, const std::vector<const ex
     js["name"] = trim_path(rules.path);
     js["included"] = rep.counts.included;
     js["excluded"] = rep.counts.excluded;
-    js["switch_over"] = rep.switchover.defined ? num(rep.switchover.at.threshold) : json(nullptr);
+    js["switch_over"] =
+        rep.switchover.defined ? json_number(rep.switchover.at.threshold) : json(nullptr);
     js["hist"] = {{"included", inc}, {"excluded", exc}};
 
     // Stratified sample: the rows nearest the boundary (smallest |normalised margin|,
@@ -575,16 +575,19 @@ std::string render_html(const screen::ScreenRun& run, const std::vector<const ex
           if (!bl.is_null()) bounds.push_back(std::move(bl));
         }
       }
-      scat.push_back({{"x", p.x},
-                      {"y", p.y},
-                      {"n", xs.size()},
-                      {"xs", quantised(xs)},
-                      {"ys", quantised(ys)},
-                      {"v", quantised(vs)},
-                      {"v_domain", {num(quantile(vs, 0.02)), num(quantile(vs, 0.98))}},
-                      {"inc", base64(is)},
-                      {"boundaries", std::move(bounds)},
-                      {"domain", {{"x", {num(x0), num(x1)}}, {"y", {num(y0), num(y1)}}}}});
+      scat.push_back(
+          {{"x", p.x},
+           {"y", p.y},
+           {"n", xs.size()},
+           {"xs", quantised(xs)},
+           {"ys", quantised(ys)},
+           {"v", quantised(vs)},
+           {"v_domain", {json_number(quantile(vs, 0.02)), json_number(quantile(vs, 0.98))}},
+           {"inc", base64(is)},
+           {"boundaries", std::move(bounds)},
+           {"domain",
+            {{"x", {json_number(x0), json_number(x1)}},
+             {"y", {json_number(y0), json_number(y1)}}}}});
     }
     js["scatter"] = std::move(scat);
     model["rule_sets"].push_back(std::move(js));
@@ -593,7 +596,7 @@ std::string render_html(const screen::ScreenRun& run, const std::vector<const ex
   if (!options.ranking.empty()) {
     json bars = json::array();
     for (const auto& b : options.ranking)
-      bars.push_back({{"label", b.label}, {"kind", b.kind}, {"rpi", num(b.rpi)}});
+      bars.push_back({{"label", b.label}, {"kind", b.kind}, {"rpi", json_number(b.rpi)}});
     model["ranking"] = {{"title", options.ranking_title},
                         {"subtitle", options.ranking_subtitle},
                         {"axis", options.ranking_axis},

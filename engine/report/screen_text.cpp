@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "engine/report/json_number.hpp"
+
 namespace mountscreen::report {
 
 namespace {
@@ -21,19 +23,14 @@ std::string pct(double v) {
   return fmt::format("{:.1f} %", 100.0 * v);
 }
 
-nlohmann::ordered_json jnum(double v) {
-  if (!std::isfinite(v)) return nullptr;
-  return v;
-}
-
 nlohmann::ordered_json threshold_json(const screen::AtThreshold& a) {
-  return {{"value", jnum(a.threshold)},
+  return {{"value", json_number(a.threshold)},
           {"BT", a.bt},
           {"AT_I", a.at_i},
           {"BT_E", a.bt_e},
-          {"RPI", jnum(a.rpi)},
-          {"precision", jnum(a.precision)},
-          {"recall", jnum(a.recall)}};
+          {"RPI", json_number(a.rpi)},
+          {"precision", json_number(a.precision)},
+          {"recall", json_number(a.recall)}};
 }
 
 }  // namespace
@@ -145,7 +142,7 @@ std::string render_json(const screen::ScreenReport& r) {
   nlohmann::ordered_json j;
   j["dataset"] = r.dataset;
   j["n_total"] = r.rows;
-  j["limit"] = {{"value", jnum(r.limit)}, {"source", r.limit_source}};
+  j["limit"] = {{"value", json_number(r.limit)}, {"source", r.limit_source}};
   j["rule_sets"] = nlohmann::ordered_json::array();
   for (const auto& s : r.rule_sets) j["rule_sets"].push_back(rule_set_json(r, s));
   j["scan"] = scan_json(r.scan, r.passes);

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
+#include "engine/report/json_number.hpp"
+
 namespace mountscreen::report {
 
 namespace {
@@ -54,17 +56,11 @@ std::string render_json(const screen::TuneResult& r) {
   auto point = [&r](const screen::TunePoint& p) {
     nlohmann::ordered_json j;
     j["params"] = p.params;
-    j["interval"] = {
-        std::isfinite(p.lo) ? nlohmann::ordered_json(p.lo) : nlohmann::ordered_json(nullptr),
-        std::isfinite(p.hi) ? nlohmann::ordered_json(p.hi) : nlohmann::ordered_json(nullptr)};
+    j["interval"] = {json_number(p.lo), json_number(p.hi)};
     j["included"] = p.included;
-    const auto rpi =
-        std::isfinite(p.rpi) ? nlohmann::ordered_json(p.rpi) : nlohmann::ordered_json(nullptr);
+    const auto rpi = json_number(p.rpi);
     // As `screen --format json` gives it: {value, RPI, source}.
-    j["limit"] = {{"value", std::isfinite(p.limit) ? nlohmann::ordered_json(p.limit)
-                                                   : nlohmann::ordered_json(nullptr)},
-                  {"RPI", rpi},
-                  {"source", r.limit_source}};
+    j["limit"] = {{"value", json_number(p.limit)}, {"RPI", rpi}, {"source", r.limit_source}};
     j["RPI"] = rpi;
     j["achieved"] = p.achieved;
     return j;

@@ -186,9 +186,10 @@ void add_up_ranks(std::vector<RuleSetRows>& rows, ScanStats& scan, dist::Reducer
   scan = {s[0], s[1], s[2], s[3]};
 }
 
-// One evaluation of the rule sets and the report from it.
-ScreenRun screen_pass(const std::vector<const expr::RuleSet*>& sets, const io::Dataset& data,
-                      const LimitSpec& limit, const ScreenOptions& options) {
+}  // namespace
+
+ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const io::Dataset& data,
+                     const LimitSpec& limit, const ScreenOptions& options) {
   std::vector<const expr::RuleSet*> all = sets;
   if (limit.reference != nullptr) all.push_back(limit.reference);
   EvaluateOptions eo;
@@ -261,13 +262,6 @@ ScreenRun screen_pass(const std::vector<const expr::RuleSet*>& sets, const io::D
   if (limit.reference != nullptr) rows.pop_back();
   run.rows = std::move(rows);
   return run;
-}
-
-}  // namespace
-
-ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const io::Dataset& data,
-                     const LimitSpec& limit, const ScreenOptions& options) {
-  return screen_pass(sets, data, limit, options);
 }
 
 }  // namespace mountscreen::screen

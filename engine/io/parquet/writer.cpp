@@ -547,9 +547,7 @@ ParquetWriter::ParquetWriter(std::string path, std::vector<ColumnDescriptor> sch
   w.file.emplace(w.path);
   w.buffer.reserve(kBufferBytes);
   w.put("PAR1");
-  for (const ColumnDescriptor& d : w.schema) {
-    w.pending.columns.push_back(Column{d, make_values(d.value_type), {}});
-  }
+  w.pending = empty_table(w.schema);
   w.encoded.resize(w.schema.size());
   w.meta.version = 1;
   w.meta.created_by = "mountscreen version " MOUNTSCREEN_IO_VERSION;
