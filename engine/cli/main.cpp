@@ -146,6 +146,12 @@ int run_program(int argc, char** argv, mountscreen::dist::Reducer& reducer) {
   }
   if (!args.empty() && !args[0].empty() && args[0][0] != '-' && find_command(args[0]) == nullptr) {
     args.insert(args.begin(), "run");
+  } else if (!args.empty() && args[0].size() > 1 && args[0][0] == '-' && args[0] != "-h" &&
+             args[0] != "--help" && args[0] != "--version" &&
+             std::none_of(args.begin(), args.end(),
+                          [](const std::string& a) { return find_command(a) != nullptr; })) {
+    // Options first (`screen --threads 2 RULES DATA`): run's options, as in the short form.
+    args.insert(args.begin(), "run");
   }
   // Only the subcommand named is built (building all nine took about half a millisecond
   // of every short run); without one (--help, --version, nothing) all of them are.

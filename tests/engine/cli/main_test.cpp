@@ -39,6 +39,10 @@ TEST(Main, AnythingElseFirstIsTheRunSubcommand) {
   const RunResult r = run_screen({"rules.req"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("data is required"), std::string::npos) << r.err;
+  // Options before the positionals are run's options too.
+  const RunResult options_first = run_screen({"--threads", "1", "rules.req"});
+  EXPECT_EQ(options_first.exit_code, 2);
+  EXPECT_NE(options_first.err.find("data is required"), std::string::npos) << options_first.err;
   const RunResult none = run_screen({});
   EXPECT_EQ(none.exit_code, 2);
   EXPECT_NE(none.err.find("A subcommand is required"), std::string::npos) << none.err;
