@@ -19,7 +19,9 @@ namespace mountscreen::dist {
 // The number of ranks a launcher says this process is one of: the environment's
 // OMPI_COMM_WORLD_SIZE (mpirun of Open MPI), PMI_SIZE (srun --mpi=pmi2, other PMI
 // launchers) or, with PMIX_RANK, SLURM_STEP_NUM_TASKS (srun --mpi=pmix); nullopt when
-// none is set (started alone).
+// none is set (started alone). Throws InputError srun-without-mpi when srun started
+// this process as one of several tasks of a step without an MPI plugin
+// (SLURM_STEP_NUM_TASKS > 1 and none of the above): the tasks could not work together.
 std::optional<int> launcher_size();
 
 // The Reducer of this process, for main() to own for the whole run. In `screen`

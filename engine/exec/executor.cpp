@@ -10,6 +10,7 @@
 #include <limits>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <utility>
@@ -19,43 +20,129 @@ namespace mountscreen::exec {
 
 namespace {
 
-// CPUs allowed by the cgroup's quota ("max" or absent: no limit). cgroup v2 states
-// `QUOTA PERIOD` in cpu.max at every level of the hierarchy: the tightest counts.
-std::optional<int> cgroup_v2_cpus() {
-  std::ifstream self("/proc/self/cgroup");
-  std::string line, path;
-  while (std::getline(self, line)) {
-    if (line.rfind("0::", 0) == 0) path = line.substr(3);
+bool has_token(const std::string& list, const std::string& token) {
+  std::istringstream in(list);
+  for (std::string t; std::getline(in, t, ',');) {
+    if (t == token) return true;
   }
-  if (path.empty()) return std::nullopt;
-  std::optional<int> best;
-  for (;;) {
-    std::ifstream f("/sys/fs/cgroup" + path + "/cpu.max");
-    std::string quota;
-    double period = 0;
-    if (f >> quota >> period && quota != "max" && period > 0) {
-      const int cpus = std::max(1, static_cast<int>(std::ceil(std::stod(quota) / period)));
-      best = best ? std::min(*best, cpus) : cpus;
+  return false;
+}
+
+// A path of /proc/self/mountinfo, where the kernel writes a space, tab, newline or
+// backslash as \ooo (octal).
+std::string unescape(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const bool octal = s[i] == '\\' && i + 3 < s.size() &&
+                       std::all_of(s.begin() + static_cast<std::ptrdiff_t>(i) + 1,
+                                   s.begin() + static_cast<std::ptrdiff_t>(i) + 4,
+                                   [](char c) { return c >= '0' && c <= '7'; });
+    if (octal) {
+      out += static_cast<char>((s[i + 1] - '0') * 64 + (s[i + 2] - '0') * 8 + (s[i + 3] - '0'));
+      i += 3;
+    } else {
+      out += s[i];
     }
-    if (path.empty() || path == "/") break;
-    const auto slash = path.find_last_of('/');
-    path = slash == 0 || slash == std::string::npos ? "/" : path.substr(0, slash);
+  }
+  return out;
+}
+
+// The directory of this process's own group in a cgroup hierarchy, and the mount
+// point that directory lies under. `controller` names a v1 hierarchy ("cpu"); empty,
+// the v2 (unified) one. The process's path (/proc/self/cgroup) is relative to the
+// hierarchy's root, and a mount may show only a subtree of it (a container's own group
+// mounted as the root, /proc/self/mountinfo field 4): the directory is the mount point
+// plus what the path has below that subtree.
+struct OwnGroup {
+  std::string mount;
+  std::string dir;  // mount, or below it
+};
+
+std::optional<OwnGroup> own_group(const std::string& controller) {
+  std::optional<std::string> path;
+  std::ifstream groups("/proc/self/cgroup");
+  for (std::string line; std::getline(groups, line);) {
+    const auto a = line.find(':');
+    const auto b = a == std::string::npos ? a : line.find(':', a + 1);
+    if (b == std::string::npos) continue;
+    const std::string controllers = line.substr(a + 1, b - a - 1);
+    if (controller.empty() ? controllers.empty() : has_token(controllers, controller)) {
+      path = line.substr(b + 1);
+      break;
+    }
+  }
+  if (!path) return std::nullopt;
+  std::ifstream mounts("/proc/self/mountinfo");
+  for (std::string line; std::getline(mounts, line);) {
+    const auto dash = line.find(" - ");
+    if (dash == std::string::npos) continue;
+    std::istringstream before(line.substr(0, dash)), after(line.substr(dash + 3));
+    std::string id, parent, device, root, point, type, source, options;
+    if (!(before >> id >> parent >> device >> root >> point) ||
+        !(after >> type >> source >> options))
+      continue;
+    if (controller.empty() ? type != "cgroup2"
+                           : type != "cgroup" || !has_token(options, controller))
+      continue;
+    root = unescape(root);
+    OwnGroup g{unescape(point), {}};
+    std::string below;  // what the process's path has below the mount's root
+    if (root == "/") {
+      below = *path;
+    } else if (path->rfind(root, 0) == 0 &&
+               (path->size() == root.size() || (*path)[root.size()] == '/')) {
+      below = path->substr(root.size());
+    }
+    while (!below.empty() && below.back() == '/') below.pop_back();
+    if (g.mount == "/") g.mount.clear();  // a hierarchy mounted at / (never in practice)
+    g.dir = g.mount + below;
+    return g;
+  }
+  return std::nullopt;
+}
+
+// The tightest CPU limit on the process's own group and every group above it up to the
+// mount: each level's quota applies. `quota_at(dir)` reads one level's, if it has one.
+template <class QuotaAt>
+std::optional<int> tightest(const OwnGroup& g, QuotaAt quota_at) {
+  std::optional<int> best;
+  for (std::string dir = g.dir;;) {
+    if (const std::optional<int> q = quota_at(dir)) best = best ? std::min(*best, *q) : q;
+    if (dir.size() <= g.mount.size()) break;
+    dir.resize(dir.find_last_of('/'));
   }
   return best;
 }
 
-// cgroup v1: cpu.cfs_quota_us (-1: no limit) over cpu.cfs_period_us, as a container
-// sees its own group mounted at the controller's root.
+int cpus_of(double quota, double period) {
+  return std::max(1, static_cast<int>(std::ceil(quota / period)));
+}
+
+// cgroup v2: `QUOTA PERIOD` in cpu.max ("max": no limit).
+std::optional<int> cgroup_v2_cpus() {
+  const auto g = own_group("");
+  if (!g) return std::nullopt;
+  return tightest(*g, [](const std::string& dir) -> std::optional<int> {
+    std::ifstream f(dir + "/cpu.max");
+    std::string quota;
+    double period = 0;
+    if (f >> quota >> period && quota != "max" && period > 0)
+      return cpus_of(std::stod(quota), period);
+    return std::nullopt;
+  });
+}
+
+// cgroup v1: cpu.cfs_quota_us (-1: no limit) over cpu.cfs_period_us.
 std::optional<int> cgroup_v1_cpus() {
-  for (const char* dir : {"/sys/fs/cgroup/cpu,cpuacct", "/sys/fs/cgroup/cpu"}) {
-    std::ifstream q(std::string(dir) + "/cpu.cfs_quota_us");
-    std::ifstream p(std::string(dir) + "/cpu.cfs_period_us");
+  const auto g = own_group("cpu");
+  if (!g) return std::nullopt;
+  return tightest(*g, [](const std::string& dir) -> std::optional<int> {
+    std::ifstream q(dir + "/cpu.cfs_quota_us");
+    std::ifstream p(dir + "/cpu.cfs_period_us");
     double quota = 0, period = 0;
-    if (q >> quota && p >> period && quota > 0 && period > 0) {
-      return std::max(1, static_cast<int>(std::ceil(quota / period)));
-    }
-  }
-  return std::nullopt;
+    if (q >> quota && p >> period && quota > 0 && period > 0) return cpus_of(quota, period);
+    return std::nullopt;
+  });
 }
 
 }  // namespace

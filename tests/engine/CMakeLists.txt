@@ -4,6 +4,7 @@ target_include_directories(mountscreen_test_support INTERFACE ${PROJECT_SOURCE_D
 mountscreen_add_test(executor_test SOURCES exec/executor_test.cpp LIBS mountscreen_exec)
 
 mountscreen_add_test(reducer_test SOURCES dist/reducer_test.cpp LIBS mountscreen_dist)
+mountscreen_add_test(launch_env_test SOURCES dist/launch_env_test.cpp LIBS mountscreen_dist)
 
 mountscreen_add_test(diagnostic_test SOURCES diag/diagnostic_test.cpp LIBS mountscreen_diag)
 mountscreen_add_test(suggest_test SOURCES diag/suggest_test.cpp LIBS mountscreen_diag)

@@ -2,13 +2,19 @@
 
 #include <gtest/gtest.h>
 #include <sched.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -174,6 +180,86 @@ TEST(Executor, SizedFromTheCpusTheProcessMayUse) {
   ASSERT_EQ(sched_setaffinity(0, sizeof before, &before), 0);
   EXPECT_EQ(restricted, 1);
   EXPECT_EQ(default_threads, 1);
+}
+
+// A cgroup v1 `cpu` group made for one test below the group this process is in, the
+// process moved into it (cgroup.procs) and back out, and the group removed, on every
+// way out. Needs root and a writable cgroup v1 `cpu` hierarchy at /sys/fs/cgroup/cpu
+// (or cpu,cpuacct); `made()` is false otherwise.
+class CpuGroup {
+ public:
+  // `inner`: the process goes into a child group of the one made, so that only an
+  // ancestor of its own group carries the quota set with quota_cpus().
+  explicit CpuGroup(bool inner) {
+    std::string own;  // this process's path in the `cpu` hierarchy
+    std::ifstream groups("/proc/self/cgroup");
+    for (std::string line; std::getline(groups, line);) {
+      const auto a = line.find(':'), b = line.find(':', a + 1);
+      std::istringstream controllers(line.substr(a + 1, b - a - 1));
+      for (std::string c; std::getline(controllers, c, ',');) {
+        if (c == "cpu") own = line.substr(b + 1);
+      }
+    }
+    for (const char* mount : {"/sys/fs/cgroup/cpu", "/sys/fs/cgroup/cpu,cpuacct"}) {
+      std::filesystem::path home = mount;
+      if (own != "/") home += own;
+      if (own.empty() || !std::filesystem::exists(home / "cgroup.procs")) continue;
+      std::error_code ec;
+      outer_ = home / ("executor-test-" + std::to_string(::getpid()));
+      if (!std::filesystem::create_directory(outer_, ec)) {
+        outer_.clear();
+        continue;
+      }
+      home_ = home;
+      leaf_ = inner ? outer_ / "inner" : outer_;
+      if (inner && !std::filesystem::create_directory(leaf_, ec)) return;
+      if (write(leaf_ / "cgroup.procs", std::to_string(::getpid()))) moved_ = true;
+      return;
+    }
+  }
+  ~CpuGroup() {
+    if (moved_) write(home_ / "cgroup.procs", std::to_string(::getpid()));
+    std::error_code ec;
+    if (leaf_ != outer_) std::filesystem::remove(leaf_, ec);
+    if (!outer_.empty()) std::filesystem::remove(outer_, ec);
+  }
+  CpuGroup(const CpuGroup&) = delete;
+  CpuGroup& operator=(const CpuGroup&) = delete;
+
+  [[nodiscard]] bool made() const { return moved_; }
+  // The quota, in CPUs, of the group made (the outer one).
+  bool quota_cpus(double cpus) {
+    std::ifstream p(outer_ / "cpu.cfs_period_us");
+    double period = 0;
+    return p >> period && period > 0 &&
+           write(outer_ / "cpu.cfs_quota_us", std::to_string(std::lround(cpus * period)));
+  }
+
+ private:
+  static bool write(const std::filesystem::path& file, const std::string& text) {
+    std::ofstream f(file);
+    f << text << std::flush;
+    return static_cast<bool>(f);
+  }
+  std::filesystem::path home_, outer_, leaf_;
+  bool moved_ = false;
+};
+
+// As under a container's or a batch scheduler's CPU quota: a quota of one CPU on the
+// process's own group, or on a group above it, gives one thread; a quota of 1.5 CPUs
+// counts as 2 (rounded up), never more than the affinity mask allows.
+TEST(Executor, SizedDownToTheCgroupQuota) {
+  const int mask = affinity_count();
+  for (const bool inner : {false, true}) {
+    CpuGroup g(inner);
+    if (!g.made()) GTEST_SKIP() << "needs root and a writable cgroup v1 cpu hierarchy";
+    EXPECT_EQ(available_cpus(), mask) << "a new group without a quota";
+    ASSERT_TRUE(g.quota_cpus(1));
+    EXPECT_EQ(available_cpus(), 1) << (inner ? "quota on the parent group" : "own group");
+    EXPECT_EQ(Executor().threads(), 1);
+    ASSERT_TRUE(g.quota_cpus(1.5));
+    EXPECT_EQ(available_cpus(), std::min(mask, 2));
+  }
 }
 
 }  // namespace
