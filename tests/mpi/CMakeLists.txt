@@ -5,6 +5,21 @@
 # OMPI_ALLOW_RUN_AS_ROOT_CONFIRM, which the script sets.
 find_program(MOUNTSCREEN_MPIRUN mpirun)
 find_program(MOUNTSCREEN_NODE node)
+
+# The CPU set (label `cpuset`; check-cpuset.mjs reads /proc while `screen generate`
+# runs): a process under `taskset -c C` or in a cgroup with a quota of one CPU computes
+# on one thread; under `mpirun --bind-to core -n 2` (label `mpi` too) each rank's
+# threads keep to its own core. Each case about 5 to 15 s; one at a time, since they
+# count the threads that compute.
+if(MOUNTSCREEN_NODE)
+  foreach(case taskset cgroup-quota)
+    add_test(NAME cpuset.${case}
+      COMMAND ${MOUNTSCREEN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/check-cpuset.mjs $<TARGET_FILE:screen> none
+        ${CMAKE_CURRENT_BINARY_DIR}/out ${PROJECT_SOURCE_DIR} ${case})
+    set_tests_properties(cpuset.${case} PROPERTIES LABELS cpuset TIMEOUT 120 RUN_SERIAL TRUE
+      SKIP_REGULAR_EXPRESSION "SKIP:")
+  endforeach()
+endif()
 if(NOT MOUNTSCREEN_MPIRUN OR NOT TARGET screen-mpi OR NOT MOUNTSCREEN_NODE)
   add_test(NAME mpi.skipped
     COMMAND ${CMAKE_COMMAND} -E echo "SKIP: the MPI tests need mpirun and Open MPI's headers (scripts/install-deps.sh installs openmpi-bin and libopenmpi-dev) and node")
@@ -20,3 +35,8 @@ foreach(case parts generate-1 generate-2 generate-3 screen-1 screen-2 screen-3 f
   set_tests_properties(mpi.${case} PROPERTIES LABELS mpi TIMEOUT 300 RUN_SERIAL TRUE
     FIXTURES_REQUIRED interop_npm)
 endforeach()
+add_test(NAME mpi.bind-to-core
+  COMMAND ${MOUNTSCREEN_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/check-cpuset.mjs $<TARGET_FILE:screen> ${MOUNTSCREEN_MPIRUN}
+    ${CMAKE_CURRENT_BINARY_DIR}/out ${PROJECT_SOURCE_DIR} bind-to-core)
+set_tests_properties(mpi.bind-to-core PROPERTIES LABELS "mpi;cpuset" TIMEOUT 180 RUN_SERIAL TRUE
+  SKIP_REGULAR_EXPRESSION "SKIP:")
