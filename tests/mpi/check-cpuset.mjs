@@ -36,17 +36,13 @@ const nominal = path.join(root, 'datasets/nominal.toml');
 const generate = (n, out) => ['generate', nominal, '-n', String(n), '-o', path.join(work, out), '-q'];
 const marker = 'MOUNTSCREEN_CHECK_CPUSET';
 
+// Each case is one check: what it found wrong, printed with the runner's closing line.
 const problems = [];
-let passed = 0, failed = 0;
-const check = (name) => {
-  if (problems.length) {
-    failed++;
-    process.stdout.write(`FAIL ${name}\n  ${problems.slice(0, 12).join('\n  ')}\n`);
-  } else {
-    passed++;
-    process.stdout.write(`ok   ${name}\n`);
-  }
-  problems.length = 0;
+const verdict = (name) => {
+  const ok = problems.length === 0;
+  process.stdout.write(ok ? `ok   ${name}\n` : `FAIL ${name}\n  ${problems.slice(0, 12).join('\n  ')}\n`);
+  process.stdout.write(`${ok ? 1 : 0} passed, ${ok ? 0 : 1} failed\n`);
+  process.exitCode = ok ? 0 : 1;
 };
 
 // "0-2,5" -> [0, 1, 2, 5]
@@ -150,7 +146,7 @@ async function ranksKeepApart(cmd, bound, unbound) {
     if (p.cpus.length !== mine.length || p.computing !== mine.length) problems.push(`unbound ${show(p)}: expected CPUs ${mine.join(',')} and ${mine.length} computing`);
   }
   process.stdout.write(`  bound:   ${ranks.map(show).join('; ')}\n  unbound: ${free.map(show).join('; ')}\n`);
-  check(`${which}: each rank's threads keep to its own CPUs, as many computing as it has`);
+  verdict(`${which}: each rank's threads keep to its own CPUs, as many computing as it has`);
 }
 
 // Alone in a process restricted to one CPU (argv prefix, or a cgroup entered by `enter`).
@@ -215,7 +211,7 @@ if (which === 'bind-to-core') {
   else {
     for (const c of [mine[0], mine.at(-1)]) await oneCpu(`taskset -c ${c}`, ['taskset', '-c', String(c), screen]);
     await alone();
-    check('taskset: a process given one CPU computes on one thread, on that CPU');
+    verdict('taskset: a process given one CPU computes on one thread, on that CPU');
   }
 } else if (which === 'cgroup-quota') {
   const dir = os.userInfo().uid === 0 && mine.length >= 2 ? quotaGroup() : null;
@@ -226,11 +222,9 @@ if (which === 'bind-to-core') {
     } finally {
       fs.rmdirSync(dir);
     }
-    check('cgroup-quota: a process in a cgroup with a quota of one CPU computes on one thread');
+    verdict('cgroup-quota: a process in a cgroup with a quota of one CPU computes on one thread');
   }
 } else {
   process.stderr.write(`unknown case ${which}\n`);
   process.exit(2);
 }
-if (passed + failed) process.stdout.write(`${passed} passed, ${failed} failed\n`);
-process.exitCode = failed ? 1 : 0;
