@@ -40,3 +40,17 @@ add_test(NAME mpi.bind-to-core
     ${CMAKE_CURRENT_BINARY_DIR}/out ${PROJECT_SOURCE_DIR} bind-to-core)
 set_tests_properties(mpi.bind-to-core PROPERTIES LABELS "mpi;cpuset" TIMEOUT 180 RUN_SERIAL TRUE
   SKIP_REGULAR_EXPRESSION "SKIP:")
+
+# srun on a one-node Slurm that scripts/check-srun.sh brings up and tears down (label
+# `slurm`, about 10-20 s): opt-in, since it needs root, installs Slurm and munge when
+# missing and starts daemons: -DMOUNTSCREEN_SLURM_TESTS=ON.
+option(MOUNTSCREEN_SLURM_TESTS "Test srun on a one-node Slurm started for the test (root)" OFF)
+if(MOUNTSCREEN_SLURM_TESTS)
+  add_test(NAME slurm.srun COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-srun.sh
+    ${CMAKE_BINARY_DIR})
+  set_tests_properties(slurm.srun PROPERTIES LABELS slurm TIMEOUT 600 RUN_SERIAL TRUE)
+else()
+  add_test(NAME slurm.skipped
+    COMMAND ${CMAKE_COMMAND} -E echo "SKIP: srun is tested with -DMOUNTSCREEN_SLURM_TESTS=ON (needs root; scripts/check-srun.sh starts a one-node Slurm)")
+  set_tests_properties(slurm.skipped PROPERTIES LABELS slurm SKIP_REGULAR_EXPRESSION "SKIP:")
+endif()
