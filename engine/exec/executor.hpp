@@ -28,9 +28,10 @@
 namespace mountscreen::exec {
 
 // The CPUs this process may run on: the size of its affinity mask (taskset, cpusets,
-// `mpirun --bind-to core`), lowered to the cgroup's CPU quota when one is set
-// (cgroup v2 cpu.max, or v1 cpu.cfs_quota_us / cpu.cfs_period_us, rounded up). At
-// least 1.
+// `mpirun --bind-to core`, `srun --cpu-bind`), lowered to the tightest CPU quota of
+// its own cgroup and the groups above it (cgroup v2 cpu.max, or v1 cpu.cfs_quota_us /
+// cpu.cfs_period_us, rounded up; found through /proc/self/cgroup and
+// /proc/self/mountinfo). At least 1.
 int available_cpus();
 
 class Executor {
