@@ -64,10 +64,12 @@ struct RuleSetRows {
   GatheredBins gathered;          // when the rows are not kept (EvaluateOptions::keep_rows)
 };
 
-// Given the first batch's metric bins of every rule set (its valid rows counted per bin
-// of the scan's scale, included and excluded apart), the metric key ranges whose valid
-// rows the scan must keep, per rule set. Called once, by one thread, before any later
-// batch is evaluated.
+// Given the metric bins of batches [0, k) of every rule set (their valid rows counted per
+// bin of the scan's scale, included and excluded apart), the metric key ranges whose
+// valid rows the scan must keep, per rule set. Called by one thread before batch k is
+// evaluated, for k = 1, then 2, 4, 8, ... while k is below the batch count: a later
+// call can only narrow the earlier ones (a bin stays kept while every call's ranges
+// reach it), so it should give the ranges of the larger sample it sees.
 using GatherChooser =
     std::function<std::vector<std::vector<KeyRange>>(const std::vector<MetricBins>&)>;
 
@@ -93,7 +95,7 @@ struct EvaluateOptions {
   bool metric_bins = false;
   // Keep every row's metric and flags (RuleSetRows::metric, flags). Without them (9 bytes
   // a row less, and nothing to pass over afterwards) the scan keeps the bins' counts and
-  // the rows of the bins `gather` chooses from the first batch (RuleSetRows::gathered):
+  // the rows of the bins `gather` chooses from the first batches (RuleSetRows::gathered):
   // needs metric_bins and `gather`, and excludes per_row_detail.
   bool keep_rows = true;
   GatherChooser gather;

@@ -252,15 +252,20 @@ Counts binned_counts(const MetricBins& bins) {
   return c;
 }
 
-KeyRange estimate_rank_keys(const MetricBins& bins, std::uint8_t need, double share) {
+KeyRange estimate_rank_keys(const MetricBins& bins, std::uint8_t need, double share,
+                            bool share_from_sample, double unseen) {
   if (!bins.built()) return {};
   std::int64_t m = 0;
   for (std::size_t b = 0; b < kMetricBins; ++b) m += in_bin(bins, b, need);
   if (m == 0) return {};
-  // The sample's rank of a share p errs by sqrt(p (1 - p) / m) (at most 0.5 / sqrt(m)); a
-  // share itself estimated from the sample (the switch-over's) errs as much again.
+  // The sample's rank of a share p errs by sqrt(p (1 - p) / m) times the finite
+  // population's correction sqrt(unseen); a share itself estimated from the sample (the
+  // switch-over's) errs as much again.
   const double md = static_cast<double>(m);
-  const double d = 8.0 * std::sqrt(0.5 / md) + 2.0 / md;
+  const double p = std::clamp(share, 0.0, 1.0);
+  const double variance =
+      p * (1.0 - p) * (share_from_sample ? 2.0 : 1.0) * std::clamp(unseen, 0.0, 1.0);
+  const double d = 8.0 * std::sqrt(variance / md) + 2.0 / md;
   const auto bin_of_share = [&](double s) {
     const auto k = static_cast<std::int64_t>(std::clamp(std::floor(s * md), 0.0, md - 1.0));
     return bin_of_rank(bins, need, k).first;

@@ -78,10 +78,14 @@ Counts binned_counts(const MetricBins& bins);
 
 // The order keys between which the whole data's value of rank `share` (0..1, of the rows
 // holding every flag of `need`) lies with near certainty when the rows are in random
-// order, from the bins of a sample of them (the first batch): the keys of the sample's
-// bins from share - d to share + d, d eight standard errors of that rank (binomial,
-// counting the share's own error). Everything when the sample holds no such row.
-KeyRange estimate_rank_keys(const MetricBins& sample, std::uint8_t need, double share);
+// order, from the bins of a sample of them (the rows scanned so far): the keys of the
+// sample's bins from share - d to share + d, d eight standard errors of that rank,
+// sqrt(share (1 - share) unseen / m) for m rows of the selection, `unseen` (0..1) the
+// share of the whole data's rows the sample does not hold (1: unknown), the variance
+// counted twice when the share is itself estimated from the sample
+// (`share_from_sample`: the switch-over's). Everything when the sample holds no such row.
+KeyRange estimate_rank_keys(const MetricBins& sample, std::uint8_t need, double share,
+                            bool share_from_sample, double unseen);
 
 // The same metrics from the rows' bins (RuleSetRows::bins, counted during evaluation):
 // the counts come from the bins alone; an order statistic or a threshold opens the one

@@ -1,6 +1,7 @@
 #include "engine/screen/scan_pipeline.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -270,6 +271,7 @@ void ScanPipeline::make_workers() {
   s_.chunk_errors.resize(plan_.chunks.size());
   s_.scale_known = !options_.metric_bins;
   s_.gather_pending = !options_.keep_rows;
+  s_.choice_at = options_.keep_rows ? n_batches : 1;
   if (plan_.names.empty()) s_.batches_done = n_batches;  // nothing to read or evaluate
   if (options_.metric_bins) set_scale_from_file();
 }
@@ -367,24 +369,32 @@ void ScanPipeline::evaluate_next_piece(Worker& w, std::unique_lock<std::mutex>& 
   }
 }
 
-// Runs the gather choice when it is due (without the lock), then lets the later
-// batches go.
+// Runs the gather choice when it is due (without the lock), then lets the batches up to
+// the next choice go.
 void ScanPipeline::choose_if_due(Worker& w, std::unique_lock<std::mutex>& lock) {
-  if (!s_.choose_now || s_.stop) return;
-  s_.choose_now = false;
-  lock.unlock();
-  try {
-    choose_gather(w);
-  } catch (...) {
+  // A loop: empty batches published below may reach the next choice at once.
+  while (s_.choose_now && !s_.stop) {
+    s_.choose_now = false;
+    const bool first = s_.gather_pending;
+    lock.unlock();
+    try {
+      if (first) {
+        choose_gather(w);
+      } else {
+        narrow_gather();
+      }
+    } catch (...) {
+      lock.lock();
+      stop_with(std::current_exception());
+      return;
+    }
     lock.lock();
-    stop_with(std::current_exception());
-    return;
+    if (first) s_.free_buffers.push_back(s_.first_buffer);
+    s_.gather_pending = false;
+    s_.choice_at *= 2;
+    release_waiting();
+    s_.wake.notify_all();
   }
-  lock.lock();
-  s_.gather_pending = false;
-  s_.free_buffers.push_back(s_.first_buffer);
-  release_waiting();
-  s_.wake.notify_all();
 }
 
 // ---- the batches' progress (with the lock held) ----
@@ -402,12 +412,13 @@ void ScanPipeline::batch_decoded(std::size_t buffer) {
   release_waiting();
 }
 
-// Publishes the waiting batches that may now be evaluated: the first batch needs the
-// bins' scale; the others also the gather choice, made from it.
+// Publishes the waiting batches that may now be evaluated: every batch needs the bins'
+// scale; without kept rows, a batch from Schedule::choice_at on also the gather choice
+// made from the batches before it.
 void ScanPipeline::release_waiting() {
   std::size_t kept = 0;
   for (const std::size_t h : s_.waiting) {
-    if (s_.scale_known && (!s_.gather_pending || s_.buffers[h].batch == 0)) {
+    if (s_.scale_known && s_.buffers[h].batch < s_.choice_at) {
       publish(h);
     } else {
       s_.waiting[kept++] = h;
@@ -428,10 +439,15 @@ void ScanPipeline::publish(std::size_t buffer) {
 
 void ScanPipeline::batch_evaluated(std::size_t buffer) {
   ++s_.batches_done;
-  if (s_.gather_pending && s_.buffers[buffer].batch == 0) {
-    s_.choose_now = true;  // the buffer is given back once the choice is made
-    s_.first_buffer = buffer;
-    return;
+  // Every batch before choice_at is evaluated, and no later one: choose (the first
+  // time whatever is left, then only while batches are left).
+  if (s_.batches_done == s_.choice_at &&
+      (s_.gather_pending || s_.choice_at < plan_.decided.size())) {
+    s_.choose_now = true;
+    if (s_.gather_pending) {  // batch 0's: given back once the first choice is made
+      s_.first_buffer = buffer;
+      return;
+    }
   }
   s_.free_buffers.push_back(buffer);
 }
@@ -524,19 +540,30 @@ void ScanPipeline::bin_rows(Worker& w, std::size_t r, std::size_t batch, const d
   }
 }
 
-// By the one thread that found the choice due: the chooser sees the first batch's bins,
-// then that batch's rows in the chosen bins are gathered. The workers' counts are the
-// first batch's alone then: no later batch has been evaluated, and none is until this
-// ends.
-void ScanPipeline::choose_gather(Worker& w) {
-  std::vector<MetricBins> first(rule_sets_.size());
+// The bins of every row evaluated so far, per rule set (no piece is being evaluated).
+std::vector<MetricBins> ScanPipeline::bins_so_far() const {
+  std::vector<MetricBins> bins(rule_sets_.size());
   for (std::size_t r = 0; r < rule_sets_.size(); ++r) {
-    for (const Worker& other : workers_) other.bins[r].add_into(first[r]);
+    bins[r] = out_[r].bins;  // the overflow flushes
+    for (const Worker& w : workers_) w.bins[r].add_into(bins[r]);
   }
-  const std::vector<std::vector<KeyRange>> ranges = options_.gather(first);
+  return bins;
+}
+
+std::vector<std::vector<KeyRange>> ScanPipeline::ranges_from(const std::vector<MetricBins>& bins) {
+  std::vector<std::vector<KeyRange>> ranges = options_.gather(bins);
   if (ranges.size() != rule_sets_.size()) {
     throw std::logic_error("evaluate: the gather chooser must give every rule set its ranges");
   }
+  return ranges;
+}
+
+// By the one thread that found the first choice due: the chooser sees the first batch's
+// bins, then that batch's rows in the chosen bins are gathered. The workers' counts are
+// the first batch's alone then: no later batch has been evaluated, and none is until
+// this ends (the same holds at every later choice for the batches before choice_at).
+void ScanPipeline::choose_gather(Worker& w) {
+  const std::vector<std::vector<KeyRange>> ranges = ranges_from(bins_so_far());
   const io::BatchView& view = s_.buffers[s_.first_buffer].view;
   const std::size_t first_rows = plan_.batch_offset[1];
   for (std::size_t r = 0; r < rule_sets_.size(); ++r) {
@@ -546,18 +573,49 @@ void ScanPipeline::choose_gather(Worker& w) {
     gather_rows(w.bins[r].scale(), view.values[plan_.metric_column[r]], first_flags_[r].data(),
                 first_rows, spans_[r], w.gathered[r]);
     first_flags_[r] = {};
-    // Room, in every worker, for its share of the rows the first batch suggests the
-    // scan will gather (a quarter more): their vectors then grow rarely, if ever, and
-    // growing copies into fresh memory.
+    // Room, in every worker, for its share of the most rows the scan will keep (a
+    // quarter more): their vectors then grow rarely, if ever (growing copies into fresh
+    // memory), and the room not used is never touched. A choice from m rows keeps a
+    // share of the rows that shrinks as 1 / sqrt(m) (estimate_rank_keys), so the rows
+    // kept peak just before the last choice at about sqrt(2 N / m) times batch 0's.
     if (first_rows == 0) continue;
-    const double share =
-        static_cast<double>(w.gathered[r].values.size()) / static_cast<double>(first_rows) *
-        static_cast<double>(n_rows_ - first_rows) / static_cast<double>(workers_.size());
-    const auto room = static_cast<std::size_t>(1.25 * share);
+    const double most =
+        static_cast<double>(w.gathered[r].values.size()) *
+        std::sqrt(2.0 * static_cast<double>(n_rows_) / static_cast<double>(first_rows));
+    const auto room = static_cast<std::size_t>(1.25 * most / static_cast<double>(workers_.size()));
     for (Worker& other : workers_) {
       GatheredRows& g = other.gathered[r];
       g.values.reserve(g.values.size() + room);
       g.cells.reserve(g.cells.size() + room);
+    }
+  }
+}
+
+// By the one thread that found a later choice due (the batches evaluated have doubled
+// since the last): the chooser sees the bins of every batch before Schedule::choice_at,
+// a larger sample than the last choice's, so its ranges are narrower. A bin stays
+// chosen only while every choice reaches it (so a chosen bin holds all its rows), and
+// the gathered rows of the bins dropped are dropped (read again if a result needs
+// them): the kept rows follow the ranges of the latest sample, whose share of the rows
+// shrinks as the sample grows, instead of the first batch's share of every row.
+void ScanPipeline::narrow_gather() {
+  const std::vector<MetricBins> bins = bins_so_far();
+  const std::vector<std::vector<KeyRange>> ranges = ranges_from(bins);
+  for (std::size_t r = 0; r < rule_sets_.size(); ++r) {
+    const std::vector<std::uint8_t> reached = bins_reached(bins[r].scale, ranges[r]);
+    std::vector<std::uint8_t>& chosen = chosen_[r];
+    for (std::size_t b = 0; b < chosen.size(); ++b) chosen[b] &= reached[b];
+    spans_[r] = cell_spans(chosen);
+    for (Worker& w : workers_) {
+      GatheredRows& g = w.gathered[r];
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < g.values.size(); ++i) {
+        g.values[kept] = g.values[i];
+        g.cells[kept] = g.cells[i];
+        kept += chosen[g.cells[i] >> 1];
+      }
+      g.values.resize(kept);
+      g.cells.resize(kept);
     }
   }
 }

@@ -16,13 +16,17 @@
 // the tasks already running can finish (the executor's parallel_for contract).
 // Memory: at most max(2, threads) batches of the projected columns are held at once
 // (a buffer is taken when a batch's first chunk is handed out and given back when its
-// last piece is evaluated), plus the per-row outputs when rows are kept.
+// last piece is evaluated), plus the per-row outputs when rows are kept, else the rows
+// gathered in the chosen bins (a share of the rows that shrinks as 1 / sqrt(rows) at
+// each choice).
 // Determinism: every piece writes its own slice of the per-row outputs, counts are
 // integer sums and bins integer counts, so the results do not depend on the thread
 // count or the timing of the batches; the gathered rows' order inside a bin may.
 // Bin scale: from the file's statistics, else from the first batch's metric; batches
 // decoded before the first wait until it is. Without kept rows, options.gather sees the
-// first batch's bins before any later batch is evaluated.
+// bins of batch 0 before any later batch is evaluated, then those of batches [0, k)
+// before batch k is, for k = 2, 4, 8, ... below the batch count (the later choices
+// narrow the first: see narrow_gather), so its choices do not depend on the timing.
 // Errors: of several damaged chunks the first in file order is thrown (the chunks before
 // it were all handed out before it, and each read runs to its end); else the first
 // error of an evaluation or of the gather chooser. Either stops the hand-out.
@@ -113,8 +117,11 @@ class ScanPipeline {
     std::size_t next_ready = 0;
     std::vector<std::size_t> waiting;  // decoded buffers waiting for the bin scale or the choice
     bool scale_known = false;
-    bool gather_pending = false;   // the chooser has not seen the first batch yet
-    bool choose_now = false;       // the first batch is evaluated: choose
+    bool gather_pending = false;  // the chooser has not seen the first batch yet
+    // The batches before it may be evaluated; once they are, the gather choice is made
+    // (again) from their bins, and it doubles. All of them with kept rows.
+    std::size_t choice_at = 0;
+    bool choose_now = false;       // the batches before choice_at are evaluated: choose
     std::size_t first_buffer = 0;  // the first batch's, kept until the choice is made
     std::size_t batches_done = 0;
     bool stop = false;                             // an error: hand out nothing more
@@ -150,7 +157,11 @@ class ScanPipeline {
                      const io::BatchView& view, std::size_t start, std::size_t rows);
   void bin_rows(Worker& w, std::size_t r, std::size_t batch, const double* metric,
                 const RowSink& sink, std::size_t rows);
+  // The gather choice, while no piece is evaluated.
+  [[nodiscard]] std::vector<MetricBins> bins_so_far() const;
+  std::vector<std::vector<KeyRange>> ranges_from(const std::vector<MetricBins>& bins);
   void choose_gather(Worker& w);
+  void narrow_gather();
 
   std::vector<RuleSetRows> reduce();
 

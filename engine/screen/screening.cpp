@@ -76,18 +76,26 @@ double limit_threshold(const LimitSpec& limit, const RuleSetRows* reference_rows
 namespace {
 
 // What a scan that keeps no rows must gather for run_screen's thresholds, chosen from
-// the first batch: for the limit, the rows near the limit-from rule set's percentile
-// (or at the given --limit), in every rule set (each is measured at that limit); for
-// each rule set's switch-over, the rows near the rank of its included count.
+// the bins of the rows scanned so far (a sample of the `total_rows` rows of every rank):
+// for the limit, the rows near the limit-from rule set's percentile (or at the given
+// --limit), in every rule set (each is measured at that limit); for each rule set's
+// switch-over, the rows near the rank of its included count.
 std::vector<std::vector<KeyRange>> threshold_ranges(const std::vector<MetricBins>& first,
-                                                    std::size_t n_sets, const LimitSpec& limit) {
+                                                    std::size_t n_sets, const LimitSpec& limit,
+                                                    std::int64_t total_rows) {
+  // The share of the rows not yet scanned (at least: the sample counts valid rows only).
+  const auto unseen = [&](const MetricBins& sample) {
+    const auto seen = static_cast<double>(binned_counts(sample).valid);
+    return total_rows > 0 ? 1.0 - seen / static_cast<double>(total_rows) : 1.0;
+  };
   std::vector<std::vector<KeyRange>> ranges(first.size());
   KeyRange at_limit;
   if (limit.value) {
     at_limit.lo = at_limit.hi = order_key(*limit.value + 0.0);
   } else {
     const std::size_t from = limit.reference != nullptr ? first.size() - 1 : 0;
-    at_limit = estimate_rank_keys(first[from], kValid | kIncluded, limit.percentile / 100.0);
+    at_limit = estimate_rank_keys(first[from], kValid | kIncluded, limit.percentile / 100.0, false,
+                                  unseen(first[from]));
     ranges[from].push_back(at_limit);
   }
   for (std::size_t i = 0; i < n_sets; ++i) {
@@ -95,7 +103,7 @@ std::vector<std::vector<KeyRange>> threshold_ranges(const std::vector<MetricBins
     const Counts c = binned_counts(first[i]);
     const double share =
         c.valid > 0 ? static_cast<double>(c.included) / static_cast<double>(c.valid) : 0.5;
-    ranges[i].push_back(estimate_rank_keys(first[i], kValid, share));
+    ranges[i].push_back(estimate_rank_keys(first[i], kValid, share, true, unseen(first[i])));
   }
   return ranges;
 }
@@ -199,13 +207,16 @@ ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const io::Da
   eo.stats = &scan;
   eo.metric_bins = true;
   eo.keep_rows = options.keep_rows || options.per_row_detail;
-  if (!eo.keep_rows) {
-    eo.gather = [&](const std::vector<MetricBins>& first) {
-      return threshold_ranges(first, sets.size(), limit);
-    };
-  }
   dist::Reducer* reducer = options.reducer;
   const bool ranks = reducer != nullptr && reducer->size() > 1;
+  if (!eo.keep_rows) {
+    std::vector<std::uint64_t> total_rows{static_cast<std::uint64_t>(data.num_rows())};
+    if (ranks) reducer->sum(total_rows);
+    eo.gather = [&, total = static_cast<std::int64_t>(total_rows[0])](
+                    const std::vector<MetricBins>& first) {
+      return threshold_ranges(first, sets.size(), limit, total);
+    };
+  }
   if (ranks && eo.keep_rows) throw std::logic_error("run_screen: rows are not kept across ranks");
   eo.scale_without_data = ranks;
   if (ranks) eo.metric_bounds = metric_bounds_of_all(all, data, *reducer);

@@ -237,10 +237,10 @@ TEST(Evaluation, ResultsDoNotDependOnThreadsWhateverTheBinScale) {
 
 TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
   // Oracle: a scan that keeps every row. Without kept rows the counts and bins must be
-  // the same, the chooser must see exactly the first batch's bin counts, and
-  // the gathered rows must be the kept valid rows of the bins its ranges reach, for any
-  // thread count. VDV's scale comes from the first batch (NaNs, no statistics), z's
-  // from the file.
+  // the same, the chooser must see exactly the bin counts of the first batch, then of
+  // the first 2 and 4 batches (of 8), and the gathered rows must be the kept valid rows
+  // of the bins its ranges reach, for any thread count. VDV's scale comes from the first
+  // batch (NaNs, no statistics), z's from the file.
   const fixtures::TempDir tmp("eval-gather");
   const std::filesystem::path& dir = tmp.path();
   const io::Dataset data = io::Dataset::open(write_sorted_groups(dir.string()));
@@ -265,12 +265,13 @@ TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
       EXPECT_EQ(first.size(), 2U);
       chosen.assign(first.size(), {});
       for (std::size_t r = 0; r < first.size(); ++r) {
-        // The first batch's rows (1000), counted in the scan's scale.
+        // Batch 0's rows (1000), then those of batches [0, 2) and [0, 4), counted in the
+        // scan's scale.
         MetricBinCounter c(want[r].bins.scale);
-        c.add(want[r].metric.data(), want[r].flags.data(), 1000);
+        c.add(want[r].metric.data(), want[r].flags.data(), std::size_t{1000} << (calls - 1));
         MetricBins expect;
         c.flush_into(expect);
-        EXPECT_TRUE(same_bins(first[r], expect)) << r;
+        EXPECT_TRUE(same_bins(first[r], expect)) << r << ", call " << calls;
         // Two ranges: about the middle of the first batch's values, and one exact key.
         std::vector<double> v;
         for (std::size_t i = 0; i < 1000; ++i) {
@@ -283,7 +284,7 @@ TEST(Evaluation, WithoutKeptRowsTheScanGathersExactlyTheChosenBins) {
       return chosen;
     };
     const auto got = evaluate({&by_vdv, &by_z}, data, gather);
-    EXPECT_EQ(calls, 1) << threads << " threads";
+    EXPECT_EQ(calls, 3) << threads << " threads";
     for (std::size_t r = 0; r < 2; ++r) {
       const std::string where = std::to_string(r) + ", " + std::to_string(threads) + " threads";
       EXPECT_EQ(got[r].n_rows, want[r].n_rows) << where;

@@ -1,5 +1,5 @@
-#include "engine/exec/executor.hpp"
 #include "engine/screen/metrics.hpp"
+#include "engine/exec/executor.hpp"
 
 #include <gtest/gtest.h>
 
@@ -264,8 +264,12 @@ TEST(EstimateRankKeys, HoldsTheWholeDataRankFromAFairSampleAndLittleElse) {
       lo = std::min(lo, m[i]);
       hi = std::max(hi, m[i]);
     }
+    // The sample: the first tenth of the rows, or the first nine tenths (whose ranks err
+    // less: a third as much, with the finite population's correction).
+    const std::size_t n_sample = trial % 2 == 0 ? kSample : 9 * kSample;
+    const double unseen = 1.0 - static_cast<double>(n_sample) / static_cast<double>(kRows);
     MetricBinCounter counter(BinScale::covering(lo, hi));
-    counter.add(m.data(), f.data(), kSample);
+    counter.add(m.data(), f.data(), n_sample);
     MetricBins sample;
     counter.flush_into(sample);
     const Counts c = binned_counts(sample);
@@ -286,7 +290,7 @@ TEST(EstimateRankKeys, HoldsTheWholeDataRankFromAFairSampleAndLittleElse) {
         for (std::size_t i = 0; i < kRows; ++i) included += (f[i] & kIncluded) != 0;
         k = included - 1;
       }
-      const KeyRange r = estimate_rank_keys(sample, need, share);
+      const KeyRange r = estimate_rank_keys(sample, need, share, need == kValid, unseen);
       const std::uint64_t key = order_key(all[k]);
       EXPECT_LE(r.lo, key) << "trial " << trial << " share " << share;
       EXPECT_GE(r.hi, key) << "trial " << trial << " share " << share;
@@ -294,7 +298,7 @@ TEST(EstimateRankKeys, HoldsTheWholeDataRankFromAFairSampleAndLittleElse) {
         return order_key(v) >= r.lo && order_key(v) <= r.hi;
       });
       std::size_t in_sample = 0;
-      for (std::size_t i = 0; i < kSample; ++i) in_sample += (f[i] & need) == need;
+      for (std::size_t i = 0; i < n_sample; ++i) in_sample += (f[i] & need) == need;
       if (in_sample >= 4000) {
         EXPECT_LT(static_cast<double>(inside), 0.25 * static_cast<double>(all.size()))
             << "trial " << trial << " share " << share;
@@ -312,8 +316,8 @@ TEST(EstimateRankKeys, HoldsTheWholeDataRankFromAFairSampleAndLittleElse) {
   counter.add(&one, &excluded, 1);
   MetricBins none;
   counter.flush_into(none);
-  EXPECT_EQ(estimate_rank_keys(none, kValid | kIncluded, 0.95), KeyRange{});
-  EXPECT_EQ(estimate_rank_keys(MetricBins{}, kValid, 0.5), KeyRange{});
+  EXPECT_EQ(estimate_rank_keys(none, kValid | kIncluded, 0.95, false, 1.0), KeyRange{});
+  EXPECT_EQ(estimate_rank_keys(MetricBins{}, kValid, 0.5, true, 1.0), KeyRange{});
 }
 
 TEST(BinnedMetric, RefusesRowsWithoutBins) {

@@ -16,6 +16,7 @@
 #include "engine/io/parquet/metadata.hpp"
 #include "engine/io/parquet/thrift.hpp"
 #include "engine/io/parquet/writer.hpp"
+#include "engine/screen/metrics.hpp"
 #include "engine/screen/screening.hpp"
 #include "tests/support/files.hpp"
 
@@ -115,6 +116,35 @@ bool same_metric(const RowVector<double>& got, const std::vector<double>& want) 
          std::memcmp(got.data(), want.data(), want.size() * sizeof(double)) == 0;
 }
 
+// The (value, cell) pairs of the reference's valid rows in the bins [lo, hi] reaches in
+// `scale` (every bin holding a value in it, whole), sorted.
+std::vector<std::pair<double, std::uint32_t>> reference_rows_in(const Reference& want,
+                                                                const BinScale& scale, double lo,
+                                                                double hi) {
+  std::vector<std::pair<double, std::uint32_t>> rows;
+  for (std::size_t i = 0; i < want.flags.size(); ++i) {
+    if ((want.flags[i] & kValid) == 0) continue;
+    const std::size_t b = scale.bin(want.metric[i]);
+    if (b < scale.bin(lo) || b > scale.bin(hi)) continue;
+    rows.emplace_back(want.metric[i],
+                      static_cast<std::uint32_t>(2 * b + ((want.flags[i] & kIncluded) >> 1)));
+  }
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+// The (value, cell) pairs a scan gathered, sorted.
+std::vector<std::pair<double, std::uint32_t>> gathered_rows(const GatheredBins& gathered) {
+  std::vector<std::pair<double, std::uint32_t>> rows;
+  for (const GatheredRows& part : gathered.parts) {
+    EXPECT_EQ(part.values.size(), part.cells.size());
+    for (std::size_t i = 0; i < part.values.size(); ++i)
+      rows.emplace_back(part.values[i], part.cells[i]);
+  }
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
 struct Fixture {
   std::filesystem::path dir;
   std::vector<std::string> files;  // one per row-group layout
@@ -195,30 +225,65 @@ TEST(ScanPipeline, WithoutKeptRowsTheGatheredRowsAreTheReferenceRowsOfTheChosenB
       };
       const auto got = ScanPipeline({&by_vdv}, data, o).run();
       const std::string where = file + ", " + std::to_string(threads) + " threads";
-      EXPECT_EQ(calls, 1) << where;
+      // Once for the first batch, then at every narrowing: the same ranges each time.
+      EXPECT_EQ(calls == 1, data.num_batches() == 1) << where;
       EXPECT_TRUE(got[0].flags.empty() && got[0].metric.empty()) << where;
       EXPECT_EQ(got[0].fails, want.fails) << where;
       EXPECT_EQ(got[0].alone, want.alone) << where;
       const BinScale& scale = got[0].bins.scale;
-      std::vector<std::pair<double, std::uint32_t>> expect, have;
-      for (std::size_t i = 0; i < want.flags.size(); ++i) {
-        if ((want.flags[i] & kValid) == 0) continue;
-        const std::size_t b = scale.bin(want.metric[i]);
-        // Every bin that holds a value in [1.5, 2.5] is chosen whole.
-        if (b < scale.bin(1.5) || b > scale.bin(2.5)) continue;
-        expect.emplace_back(want.metric[i],
-                            static_cast<std::uint32_t>(2 * b + ((want.flags[i] & kIncluded) >> 1)));
-      }
-      for (const GatheredRows& part : got[0].gathered.parts) {
-        ASSERT_EQ(part.values.size(), part.cells.size()) << where;
-        for (std::size_t i = 0; i < part.values.size(); ++i)
-          have.emplace_back(part.values[i], part.cells[i]);
-      }
-      std::sort(expect.begin(), expect.end());
-      std::sort(have.begin(), have.end());
-      EXPECT_EQ(have, expect) << where;
+      const auto expect = reference_rows_in(want, scale, 1.5, 2.5);
+      EXPECT_EQ(gathered_rows(got[0].gathered), expect) << where;
       EXPECT_GT(expect.size(), 500U) << where;
       EXPECT_TRUE(got[0].gathered.has(scale.bin(2.0)) && !got[0].gathered.has(scale.bin(4.0)))
+          << where;
+    }
+  }
+}
+
+TEST(ScanPipeline, LaterChoicesNarrowTheGatheredBinsAndNeverWidenThem) {
+  // The chooser sees the batches [0, 1), [0, 2), [0, 4), ... (while batches are left);
+  // its second choice, [1.5, 2.5], narrows the first, [1, 3]; its later ones, [0.5, 4],
+  // would widen it, which a scan cannot do (the rows before were not gathered). Oracle:
+  // the reference rows of the bins [1.5, 2.5] reaches, and the reference's valid rows of
+  // each prefix of batches.
+  for (const std::string& file : fixture().files) {
+    const io::Dataset data = io::Dataset::open(file);
+    const std::size_t n_batches = data.num_batches();
+    if (n_batches < 3) continue;
+    const expr::RuleSet by_vdv = load_rules(fixture().by_vdv, data);
+    const Reference want = reference(by_vdv, data);
+    std::vector<std::int64_t> expect_samples;
+    for (std::size_t k = 1; k == 1 || k < n_batches; k *= 2) {
+      std::size_t rows = 0;
+      for (std::size_t b = 0; b < k; ++b) rows += data.batch_rows(b);
+      expect_samples.push_back(std::count_if(want.flags.begin(),
+                                             want.flags.begin() + static_cast<std::ptrdiff_t>(rows),
+                                             [](std::uint8_t f) { return (f & kValid) != 0; }));
+    }
+    for (const int threads : {1, 2, 3}) {
+      exec::Executor executor(threads);
+      EvaluateOptions o;
+      o.executor = &executor;
+      o.metric_bins = true;
+      o.keep_rows = false;
+      std::vector<std::int64_t> samples;  // the valid rows each choice saw
+      o.gather = [&](const std::vector<MetricBins>& so_far) {
+        samples.push_back(binned_counts(so_far.front()).valid);
+        const double lo = samples.size() == 1 ? 1.0 : samples.size() == 2 ? 1.5 : 0.5;
+        const double hi = samples.size() == 1 ? 3.0 : samples.size() == 2 ? 2.5 : 4.0;
+        return std::vector<std::vector<KeyRange>>(so_far.size(), {{order_key(lo), order_key(hi)}});
+      };
+      const auto got = ScanPipeline({&by_vdv}, data, o).run();
+      const std::string where = file + ", " + std::to_string(threads) + " threads";
+      EXPECT_EQ(samples, expect_samples) << where;
+      EXPECT_EQ(got[0].fails, want.fails) << where;
+      const BinScale& scale = got[0].bins.scale;
+      const auto expect = reference_rows_in(want, scale, 1.5, 2.5);
+      EXPECT_EQ(gathered_rows(got[0].gathered), expect) << where;
+      EXPECT_GT(expect.size(), 500U) << where;
+      for (const double v : {1.2, 2.8, 3.5, 0.7})
+        EXPECT_FALSE(got[0].gathered.has(scale.bin(v))) << where << ", " << v;
+      EXPECT_TRUE(got[0].gathered.has(scale.bin(1.6)) && got[0].gathered.has(scale.bin(2.4)))
           << where;
     }
   }

@@ -2,11 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
 #include "engine/io/parquet/writer.hpp"
 #include "engine/report/screen_text.hpp"
+#include "engine/screen/metrics.hpp"
 #include "tests/support/files.hpp"
 
 namespace mountscreen::screen {
@@ -113,6 +115,93 @@ TEST(RunScreen, AnUnfairFirstRowGroupHasItsMissedBinsReadAgain) {
   ASSERT_TRUE(want.report.rule_sets[0].switchover.defined);
   EXPECT_LT(want.report.rule_sets[0].switchover.at.threshold, 50.0);
   EXPECT_NE(render_text(got.report).find("2 passes"), std::string::npos);
+}
+
+TEST(RunScreen, ALaterChoiceThatDropsAThresholdsBinHasItReadAgain) {
+  // Group 0 mixes a low law (log-normal) and a high one (20-21) half and half; groups 1-5
+  // hold only low values, groups 6-11 only high ones. From group 0 the scan keeps the
+  // bins where the switch-over and the limit really fall; the samples of groups 0-1,
+  // 0-2, ... put them among the low values, so the narrowed choice drops those bins and
+  // the thresholds' bins are read again. Oracles: sorts of the values, and a run that
+  // kept every row.
+  const fixtures::TempDir tmp("screen-narrowed");
+  const std::string path = tmp.path().string() + "/drift.parquet";
+  constexpr int kGroups = 12, kRows = 5000;
+  std::vector<double> all_x, all_vdv;
+  {
+    std::vector<io::ColumnDescriptor> schema = {
+        io::make_descriptor("x", io::ValueType::float64, false),
+        io::make_descriptor("VDV", io::ValueType::float64, false)};
+    io::parquet::WriterOptions wo;
+    wo.row_group_rows = kRows;
+    io::parquet::ParquetWriter w(path, schema, wo);
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    std::lognormal_distribution<double> low(0.8, 0.5);
+    for (int g = 0; g < kGroups; ++g) {
+      io::Table t = io::empty_table(schema);
+      t.num_rows = kRows;
+      for (int i = 0; i < kRows; ++i) {
+        const bool high = g == 0 ? i % 2 == 1 : g >= 6;
+        all_x.push_back(u(rng));
+        all_vdv.push_back(high ? 20.0 + u(rng) : low(rng));
+        t.columns[0].as<double>().push_back(all_x.back());
+        t.columns[1].as<double>().push_back(all_vdv.back());
+      }
+      w.write(t);
+    }
+    w.close();
+  }
+  const io::Dataset data = io::Dataset::open(path);
+  const expr::RuleSet a =
+      load_rules(write_text(tmp.path().string(), "a.req", "require a: x <= 0.6\n"), data);
+  ScreenOptions keep, gather;
+  gather.keep_rows = false;
+  const ScreenRun want = run_screen({&a}, data, LimitSpec{}, keep);
+  const ScreenRun got = run_screen({&a}, data, LimitSpec{}, gather);
+  EXPECT_EQ(want.report.passes, 1);
+  EXPECT_GE(got.report.passes, 2);
+  EXPECT_EQ(json_without_passes(got.report), render_json(want.report));
+
+  // The thresholds from sorts: the switch-over is the value of rank #included - 1, the
+  // limit the 95th percentile of the included values (linear interpolation).
+  std::vector<double> valid = all_vdv, included;
+  for (std::size_t i = 0; i < all_x.size(); ++i) {
+    if (all_x[i] <= 0.6) included.push_back(all_vdv[i]);
+  }
+  std::sort(valid.begin(), valid.end());
+  std::sort(included.begin(), included.end());
+  const double switchover = valid[included.size() - 1];
+  const double h = 0.95 * static_cast<double>(included.size() - 1);
+  const auto lo = static_cast<std::size_t>(h);
+  const double limit =
+      included[lo] + (h - static_cast<double>(lo)) * (included[lo + 1] - included[lo]);
+  ASSERT_TRUE(got.report.rule_sets[0].switchover.defined);
+  EXPECT_EQ(got.report.rule_sets[0].switchover.at.threshold, switchover);
+  EXPECT_DOUBLE_EQ(got.report.limit, limit);
+  EXPECT_GT(switchover, 20.0);
+
+  // The premise: group 0 alone predicts both thresholds' bins (one pass without the
+  // later choices).
+  const BinScale& scale = want.rows[0].bins.scale;
+  MetricBinCounter counter(scale);
+  std::vector<std::uint8_t> flags;
+  std::int64_t in0 = 0;
+  for (int i = 0; i < kRows; ++i) {
+    flags.push_back(static_cast<std::uint8_t>(kValid | (all_x[i] <= 0.6 ? kIncluded : 0)));
+    in0 += all_x[i] <= 0.6;
+  }
+  counter.add(all_vdv.data(), flags.data(), kRows);
+  MetricBins group0;
+  counter.flush_into(group0);
+  const auto holds = [](KeyRange r, double v) {
+    return r.lo <= order_key(v) && order_key(v) <= r.hi;
+  };
+  const double unseen = 1.0 - 1.0 / kGroups;
+  EXPECT_TRUE(
+      holds(estimate_rank_keys(group0, kValid, static_cast<double>(in0) / kRows, true, unseen),
+            switchover));
+  EXPECT_TRUE(holds(estimate_rank_keys(group0, kValid | kIncluded, 0.95, false, unseen), limit));
 }
 
 }  // namespace
