@@ -136,29 +136,37 @@ Regather regather_bins(const expr::RuleSet& set, const io::Dataset& data,
   };
 }
 
-// Per rule set, the bounds of its metric over every rank's data from each rank's file
-// statistics (none when a rank has none): the same on every rank. Collective.
-std::vector<std::optional<std::pair<double, double>>> metric_bounds_of_all(
-    const std::vector<const expr::RuleSet*>& sets, const io::Dataset& data,
-    dist::Reducer& reducer) {
+// What the ranks' scans must agree on before they start, the same on every rank:
+// per rule set the bounds of its metric over every rank's data from each rank's file
+// statistics (none when a rank has none), and the rows of every rank.
+struct AllRanks {
+  std::vector<std::optional<std::pair<double, double>>> metric_bounds;
+  std::int64_t rows = 0;
+};
+
+// Collective.
+AllRanks all_ranks(const std::vector<const expr::RuleSet*>& sets, const io::Dataset& data,
+                   dist::Reducer& reducer) {
   std::vector<double> lo, hi;
-  std::vector<std::uint64_t> missing;
+  std::vector<std::uint64_t> missing;  // per rule set, then the rows
   for (const expr::RuleSet* rs : sets) {
     const auto b = data.value_bounds(rs->columns.at(static_cast<std::size_t>(rs->metric_slot)));
     lo.push_back(b ? b->first : 0.0);
     hi.push_back(b ? b->second : 0.0);
     missing.push_back(b ? 0 : 1);
   }
+  missing.push_back(static_cast<std::uint64_t>(data.num_rows()));
   reducer.min(lo);
   reducer.max(hi);
   reducer.sum(missing);
-  std::vector<std::optional<std::pair<double, double>>> out;
+  AllRanks out;
   for (std::size_t i = 0; i < sets.size(); ++i) {
     if (missing[i] == 0)
-      out.emplace_back(std::pair{lo[i], hi[i]});
+      out.metric_bounds.emplace_back(std::pair{lo[i], hi[i]});
     else
-      out.emplace_back(std::nullopt);
+      out.metric_bounds.emplace_back(std::nullopt);
   }
+  out.rows = static_cast<std::int64_t>(missing.back());
   return out;
 }
 
@@ -209,17 +217,19 @@ ScreenRun run_screen(const std::vector<const expr::RuleSet*>& sets, const io::Da
   eo.keep_rows = options.keep_rows || options.per_row_detail;
   dist::Reducer* reducer = options.reducer;
   const bool ranks = reducer != nullptr && reducer->size() > 1;
-  if (!eo.keep_rows) {
-    std::vector<std::uint64_t> total_rows{static_cast<std::uint64_t>(data.num_rows())};
-    if (ranks) reducer->sum(total_rows);
-    eo.gather = [&, total = static_cast<std::int64_t>(total_rows[0])](
-                    const std::vector<MetricBins>& first) {
-      return threshold_ranges(first, sets.size(), limit, total);
-    };
-  }
   if (ranks && eo.keep_rows) throw std::logic_error("run_screen: rows are not kept across ranks");
   eo.scale_without_data = ranks;
-  if (ranks) eo.metric_bounds = metric_bounds_of_all(all, data, *reducer);
+  std::int64_t total_rows = data.num_rows();
+  if (ranks) {
+    AllRanks agreed = all_ranks(all, data, *reducer);
+    eo.metric_bounds = std::move(agreed.metric_bounds);
+    total_rows = agreed.rows;
+  }
+  if (!eo.keep_rows) {
+    eo.gather = [&, total_rows](const std::vector<MetricBins>& first) {
+      return threshold_ranges(first, sets.size(), limit, total_rows);
+    };
+  }
   std::vector<RuleSetRows> rows;
   if (reducer != nullptr) {
     reducer->settled([&] { rows = evaluate(all, data, eo); });
