@@ -34,7 +34,7 @@ constexpr Command kCommands[] = {
     {"analyze", mountscreen::cli::add_analyze_command},
     {"run", mountscreen::cli::add_screen_command, true},
     {"compare", mountscreen::cli::add_compare_command, true},
-    {"tune", mountscreen::cli::add_tune_command},
+    {"tune", mountscreen::cli::add_tune_command, true},
     {"rank", mountscreen::cli::add_rank_command},
     {"suggest", mountscreen::cli::add_suggest_command},
     {"check", mountscreen::cli::add_check_command},

@@ -68,6 +68,26 @@ void add_limit_options(CLI::App* sub, LimitOptions& o) {
       ->check(CLI::Range(0.0, 100.0));
 }
 
+std::optional<std::pair<std::size_t, std::size_t>> rank_parts(const std::string& data,
+                                                              const dist::Reducer& reducer) {
+  std::error_code ec;
+  if (reducer.size() == 1 || !std::filesystem::is_directory(data, ec)) return std::nullopt;
+  const std::optional<io::Manifest> m = io::read_manifest(data);
+  const auto ranks = static_cast<std::uint64_t>(reducer.size());
+  if (!m || m->parts.size() < ranks) return std::nullopt;
+  const dist::Range r =
+      dist::part_range(m->parts.size(), ranks, static_cast<std::uint64_t>(reducer.rank()));
+  return std::pair{static_cast<std::size_t>(r.begin), static_cast<std::size_t>(r.end)};
+}
+
+void take_rank_share(io::Dataset& data, const std::string& path, const dist::Reducer& reducer) {
+  if (reducer.size() == 1 || rank_parts(path, reducer)) return;
+  const dist::Range mine =
+      dist::part_range(data.num_batches(), static_cast<std::uint64_t>(reducer.size()),
+                       static_cast<std::uint64_t>(reducer.rank()));
+  data.restrict_batches(mine.begin, mine.end - mine.begin);
+}
+
 namespace {
 
 struct ScreenCliOptions {
@@ -123,21 +143,6 @@ void refuse_across_ranks(const ScreenCliOptions& opt) {
   throw InputError(d);
 }
 
-// A rank's share of a partitioned dataset with at least as many parts as ranks: its
-// own contiguous run of parts, whose footers alone it reads (docs/scaling.md). None
-// for one rank, a file, or fewer parts than ranks (then its run of row groups).
-std::optional<std::pair<std::size_t, std::size_t>> rank_parts(const std::string& data,
-                                                              const dist::Reducer& reducer) {
-  std::error_code ec;
-  if (reducer.size() == 1 || !std::filesystem::is_directory(data, ec)) return std::nullopt;
-  const std::optional<io::Manifest> m = io::read_manifest(data);
-  const auto ranks = static_cast<std::uint64_t>(reducer.size());
-  if (!m || m->parts.size() < ranks) return std::nullopt;
-  const dist::Range r =
-      dist::part_range(m->parts.size(), ranks, static_cast<std::uint64_t>(reducer.rank()));
-  return std::pair{static_cast<std::size_t>(r.begin), static_cast<std::size_t>(r.end)};
-}
-
 int run(const ScreenCliOptions& opt, bool compare, dist::Reducer& reducer) {
   if (reducer.size() == 1 && is_setup_file(opt.data)) return run_one_setup(opt);
   const bool ranks = reducer.size() > 1;
@@ -160,13 +165,7 @@ int run(const ScreenCliOptions& opt, bool compare, dist::Reducer& reducer) {
   });
   if (reducer.rank() == 0) std::fputs(render_text(warnings).c_str(), stderr);
   io::Dataset& data = *dataset;
-  if (ranks && !rank_parts(opt.data, reducer)) {
-    // Each rank its own contiguous run of row groups.
-    const dist::Range mine =
-        dist::part_range(data.num_batches(), static_cast<std::uint64_t>(reducer.size()),
-                         static_cast<std::uint64_t>(reducer.rank()));
-    data.restrict_batches(mine.begin, mine.end - mine.begin);
-  }
+  take_rank_share(data, opt.data, reducer);
   request.reducer = ranks ? &reducer : nullptr;  // one process: exactly the path without MPI
   request.limit = opt.limit.limit;
   if (!opt.limit.limit_from.empty())

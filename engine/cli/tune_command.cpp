@@ -5,6 +5,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "engine/cli/commands.hpp"
 #include "engine/cli/screen_options.hpp"
@@ -59,13 +60,9 @@ std::vector<double> numbers(const std::string& s, char sep, const std::string& w
   return out;
 }
 
-int run(const TuneCliOptions& opt) {
-  exec::Executor executor(opt.threads);
-  Diagnostics warnings;
-  const io::Dataset data = io::Dataset::open(opt.data, &executor, &warnings);
-  std::fputs(render_text(warnings).c_str(), stderr);
+// The tune's settings from the options; InputError tune-bad-option.
+screen::TuneSpec tune_spec(const TuneCliOptions& opt) {
   screen::TuneSpec spec;
-  spec.executor = &executor;
   spec.rules = {opt.rules, std::nullopt, parse_sets(opt.sets, {opt.rules}).front()};
   for (const auto& p : opt.params) {
     const auto eq = p.find('=');
@@ -112,7 +109,29 @@ int run(const TuneCliOptions& opt) {
   spec.percentile = opt.limit.percentile;
   if (!opt.limit.limit_from.empty())
     spec.limit_from = screen::RuleSource{opt.limit.limit_from, {}, {}};
-  const screen::TuneResult r = screen::tune(spec, data);
+  return spec;
+}
+
+// Under mpirun every rank tunes on its share of the row groups (TuneSpec::reducer);
+// rank 0 prints the result and writes the rule file.
+int run(const TuneCliOptions& opt, dist::Reducer& reducer) {
+  exec::Executor executor(opt.threads);
+  Diagnostics warnings;
+  std::optional<io::Dataset> dataset;
+  screen::TuneSpec spec;
+  // Bad input is bad on every rank alike: settled, so that rank 0 alone prints it.
+  reducer.settled([&] {
+    spec = tune_spec(opt);
+    dataset = io::Dataset::open(opt.data, &executor, &warnings, rank_parts(opt.data, reducer));
+  });
+  if (reducer.rank() == 0) std::fputs(render_text(warnings).c_str(), stderr);
+  io::Dataset& data = *dataset;
+  take_rank_share(data, opt.data, reducer);
+  spec.executor = &executor;
+  spec.reducer = &reducer;
+  screen::TuneResult r;
+  reducer.settled([&] { r = screen::tune(spec, data); });
+  if (reducer.rank() != 0) return r.best.achieved ? kExitOk : kExitFailure;
   if (opt.write && r.best.achieved) {
     std::map<std::string, double> values = {{spec.param, r.best.params.at(spec.param)}};
     if (spec.scan_param) values[*spec.scan_param] = r.best.params.at(*spec.scan_param);
@@ -146,7 +165,9 @@ void add_tune_command(CLI::App& app, Dispatch& dispatch) {
   sub->add_flag("--write", opt->write,
                 "Write the tuned value(s) into the rule file's param lines, keeping comments");
   add_threads_option(sub, opt->threads);
-  sub->callback([opt, &dispatch] { dispatch.run = [opt] { return run(*opt); }; });
+  sub->callback([opt, &dispatch] {
+    dispatch.run = [opt, &dispatch] { return run(*opt, *dispatch.reducer); };
+  });
 }
 
 }  // namespace mountscreen::cli

@@ -327,6 +327,13 @@ void BinnedMetric::want_switchover() {
     want_select(kValid, static_cast<std::size_t>(counts_.included - 1));
 }
 
+void BinnedMetric::want_bin(std::size_t bin) { wanted_.push_back(bin); }
+
+const BinnedMetric::BinRows& BinnedMetric::rows_in(std::size_t bin) {
+  if (open_index_.at(bin) < 0) open(bin);
+  return rows_of(bin);
+}
+
 void BinnedMetric::open(std::size_t bin) {
   wanted_.push_back(bin);
   std::vector<std::size_t> todo;

@@ -122,12 +122,18 @@ class BinnedMetric {
   void want_included_percentile(double p);
   void want_switchover();
 
- private:
-  // The valid rows of one opened bin.
+  // The valid rows of one opened bin (of every rank, with a reducer), in no order.
   struct BinRows {
     std::vector<double> values;
     std::vector<std::uint8_t> included;  // per value: 1 when its row is included
   };
+  // Announce rows_in(bin) to come: the bin joins the next pass.
+  void want_bin(std::size_t bin);
+  // The valid rows of `bin`, opening it (and every wanted bin) when it is not open; valid
+  // until this BinnedMetric is destroyed. Collective when the bin is not open yet.
+  const BinRows& rows_in(std::size_t bin);
+
+ private:
   struct Rank {
     std::size_t bin = 0;     // the bin holding rank k
     std::size_t within = 0;  // k's rank inside it

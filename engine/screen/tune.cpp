@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <set>
@@ -12,6 +13,7 @@
 #include "engine/diag/suggest.hpp"
 #include "engine/expr/reference.hpp"
 #include "engine/io/atomic_file.hpp"
+#include "engine/screen/breakpoints.hpp"
 #include "grammar/parser.hpp"
 
 namespace mountscreen::screen {
@@ -145,6 +147,17 @@ EvaluateOptions scan_options(const TuneSpec& spec) {
   return o;
 }
 
+// A full evaluation of every rank's rows, keeping only their counts and the rows near
+// the thresholds (run_screen). Collective.
+ScreenRun screen_all(const TuneSpec& spec, const io::Dataset& data, const expr::RuleSet& rules,
+                     const LimitSpec& limit) {
+  ScreenOptions o;
+  o.keep_rows = false;
+  o.executor = spec.executor;
+  o.reducer = spec.reducer;
+  return run_screen({&rules}, data, limit, o);
+}
+
 struct Verified {
   std::int64_t included = 0;
   double rpi = 0.0;
@@ -153,8 +166,24 @@ struct Verified {
 Verified verify(const TuneSpec& spec, const grammar::RuleFile& f, const io::Dataset& data,
                 std::map<std::string, double> ov, double limit) {
   const expr::RuleSet rs = bind_at(f, data, ov);
-  const auto rows = evaluate({&rs}, data, scan_options(spec));
-  return {count(rows[0]).included, at_threshold(rows[0], limit).rpi};
+  LimitSpec at;
+  at.value = limit;
+  const RuleSetReport r = screen_all(spec, data, rs, at).report.rule_sets.front();
+  return {r.counts.included, r.limit.rpi};
+}
+
+// The first of the ranks' values in rank order (= row order), NaN when none has one.
+// Collective.
+double first_of_ranks(dist::Reducer& reducer, std::optional<double> mine) {
+  std::string bytes;
+  if (mine) bytes.assign(reinterpret_cast<const char*>(&*mine), sizeof(double));
+  for (const std::string& b : reducer.all_gather(bytes)) {
+    if (b.size() != sizeof(double)) continue;
+    double v = 0.0;
+    std::memcpy(&v, b.data(), sizeof v);
+    return v;
+  }
+  return std::nan("");
 }
 
 struct Solved {
@@ -172,43 +201,53 @@ Solved solve_exact(const TuneSpec& spec, const grammar::RuleFile& f, const io::D
   const expr::RuleSet r1 = bind_at(f, data, ov);
   expr::RuleSet others = r0;
   others.requirements.erase(others.requirements.begin() + req);
-  const auto rows = evaluate({&r0, &others}, data, scan_options(spec));
+  dist::Reducer& reducer = *spec.reducer;
 
-  // Margins of the q requirement at q = 0 and q = 1, row by row.
+  // This rank's rows under the rule set and under the other requirements, and the q
+  // requirement's margins at q = 0 and q = 1, row by row.
+  std::vector<RuleSetRows> rows;
   std::vector<double> m0, m1;
-  std::vector<double> row(r0.columns.size());
-  for (std::size_t b = 0; b < data.num_batches(); ++b) {
-    const io::DoubleBatch batch = data.read(b, r0.columns);
-    for (std::size_t i = 0; i < batch.rows; ++i) {
-      for (std::size_t s = 0; s < row.size(); ++s) row[s] = batch.values[s][i];
-      m0.push_back(expr::margin(r0.requirements[static_cast<std::size_t>(req)].condition, row));
-      m1.push_back(expr::margin(r1.requirements[static_cast<std::size_t>(req)].condition, row));
+  reducer.settled([&] {
+    rows = evaluate({&r0, &others}, data, scan_options(spec));
+    std::vector<double> row(r0.columns.size());
+    for (std::size_t b = 0; b < data.num_batches(); ++b) {
+      const io::DoubleBatch batch = data.read(b, r0.columns);
+      for (std::size_t i = 0; i < batch.rows; ++i) {
+        for (std::size_t s = 0; s < row.size(); ++s) row[s] = batch.values[s][i];
+        m0.push_back(expr::margin(r0.requirements[static_cast<std::size_t>(req)].condition, row));
+        m1.push_back(expr::margin(r1.requirements[static_cast<std::size_t>(req)].condition, row));
+      }
     }
+  });
+  // The coefficient of q from the dataset's first valid row, whichever rank holds it.
+  std::optional<double> mine;
+  for (std::size_t i = 0; i < m0.size() && !mine; ++i) {
+    if ((rows[0].flags[i] & kValid) && std::isfinite(m1[i] - m0[i])) mine = m1[i] - m0[i];
   }
-  double a = std::nan("");
-  for (std::size_t i = 0; i < m0.size(); ++i) {
-    if ((rows[0].flags[i] & kValid) && std::isfinite(m1[i] - m0[i])) {
-      a = m1[i] - m0[i];
-      break;
-    }
-  }
+  const double a = first_of_ranks(reducer, mine);
   if (!(std::isfinite(a) && a != 0.0))
     fail("tune-no-effect", fmt::format("param '{}' does not change any row's margin", spec.param));
   const double sign = a > 0 ? 1.0 : -1.0;
 
-  std::vector<std::pair<double, double>> eligible;  // (b, metric)
-  std::int64_t bt = 0;
+  std::vector<double> breakpoints;
+  std::vector<std::uint8_t> above;  // per breakpoint: its row's metric is above the limit
+  std::vector<std::uint64_t> bt{0};
   for (std::size_t i = 0; i < m0.size(); ++i) {
     if (!(rows[0].flags[i] & kValid)) continue;
     const double metric = rows[0].metric[i];
-    bt += metric <= limit;
-    if (rows[1].flags[i] & kIncluded) eligible.emplace_back(sign * (-m0[i] / a), metric);
+    bt[0] += metric <= limit ? 1 : 0;
+    if (rows[1].flags[i] & kIncluded) {
+      breakpoints.push_back(sign * (-m0[i] / a));
+      above.push_back(metric > limit ? 1 : 0);
+    }
   }
-  std::sort(eligible.begin(), eligible.end());
-  const std::size_t E = eligible.size();
-  auto bp = [&](std::size_t k) {  // k-th breakpoint, 1-based; 0 and E+1 are infinite
-    return k == 0 ? -kInf : k > E ? kInf : eligible[k - 1].first;
-  };
+  rows = {};
+  m0 = m1 = {};
+  reducer.sum(bt);
+  BreakpointSweep sweep(breakpoints, above, spec.executor, &reducer);
+  breakpoints = {};
+  above = {};
+  const auto E = static_cast<std::size_t>(sweep.size());
   double slo = -kInf, shi = kInf;
   if (spec.range) {
     slo = std::min(sign * spec.range->first, sign * spec.range->second);
@@ -216,7 +255,8 @@ Solved solve_exact(const TuneSpec& spec, const grammar::RuleFile& f, const io::D
   }
   // The gap [bp(k), bp(k+1)) includes exactly k rows (ties collapse gaps).
   auto pick = [&](std::size_t k) {
-    double lo = std::max(bp(k), slo), hi = std::min(bp(k + 1), shi);
+    const auto [at, next] = sweep.gap(k);
+    double lo = std::max(at, slo), hi = std::min(next, shi);
     double s;
     if (std::isfinite(lo) && std::isfinite(hi))
       s = 0.5 * (lo + hi);
@@ -227,10 +267,6 @@ Solved solve_exact(const TuneSpec& spec, const grammar::RuleFile& f, const io::D
     else
       s = 0.0;
     return std::tuple{s, lo, hi};
-  };
-  auto usable = [&](std::size_t k) {
-    return std::max(bp(k), slo) < std::min(bp(k + 1), shi) ||
-           (k == E && bp(k) <= shi && slo <= shi);
   };
 
   Solved out;
@@ -244,37 +280,12 @@ Solved solve_exact(const TuneSpec& spec, const grammar::RuleFile& f, const io::D
                                         "so {} can include 0 to {} of them",
                                         E, spec.param, E));
     }
-    best_k = std::min(want, E);
-    out.achieved = want <= E && usable(best_k);
-    if (!usable(best_k)) {
-      // Nearest usable count.
-      std::size_t bestd = std::numeric_limits<std::size_t>::max();
-      for (std::size_t k = 0; k <= E; ++k) {
-        if (!usable(k)) continue;
-        const std::size_t d = k > want ? k - want : want - k;
-        if (d < bestd) {
-          bestd = d;
-          best_k = k;
-        }
-      }
-    }
-  } else {
-    std::int64_t at_i = 0, bt_e = bt;
-    double best = kInf;
-    for (std::size_t k = 0; k <= E; ++k) {
-      if (k > 0) {
-        if (eligible[k - 1].second > limit)
-          ++at_i;
-        else
-          --bt_e;
-      }
-      if (!usable(k)) continue;
-      const double rpi = bt > 0 ? static_cast<double>(at_i + bt_e) / static_cast<double>(bt) : kInf;
-      if (rpi < best) {
-        best = rpi;
-        best_k = k;
-      }
-    }
+    best_k = want;
+    out.achieved = sweep.usable(want, slo, shi);
+    if (!out.achieved) best_k = static_cast<std::size_t>(sweep.nearest_usable(want, slo, shi));
+  } else if (bt[0] > 0) {
+    // RPI = (AT-I + BT-E) / BT: the fewest misjudged rows (BT fixed by the limit).
+    best_k = static_cast<std::size_t>(sweep.fewest_misjudged(slo, shi));
   }
   const auto [s, lo, hi] = pick(best_k);
   // The shortest decimal inside the gap: what a person would write in the rule file.
@@ -370,65 +381,71 @@ Solved solve_search(const TuneSpec& spec, const grammar::RuleFile& f, const io::
 
 TuneResult tune(const TuneSpec& request, const io::Dataset& data) {
   TuneSpec spec = request;
+  // One process is one rank: the same steps, every collective the identity.
+  dist::LocalReducer alone;
+  if (spec.reducer == nullptr) spec.reducer = &alone;
   const std::map<std::string, double>& overrides = spec.rules.overrides;
-  grammar::ParseResult parsed = parse_rules(spec.rules);
-  if (!parsed.ok()) {
-    // The binding errors of the lines that parsed are reported with the syntax errors.
-    expr::BindOptions bo;
-    bo.overrides = overrides;
-    expr::BindResult bound = expr::bind(parsed, rule_columns(data), bo);
-    throw InputError(std::move(bound.diagnostics), parsed.file.text);
-  }
+  grammar::ParseResult parsed;
+  std::optional<expr::RuleSet> base, limit_from, match;
+  std::vector<std::string> names;
+  double q0 = 0.0;
+  // A rule file that does not load fails on every rank alike: settled, printed once.
+  spec.reducer->settled([&] {
+    parsed = parse_rules(spec.rules);
+    if (!parsed.ok()) {
+      // The binding errors of the lines that parsed are reported with the syntax errors.
+      expr::BindOptions bo;
+      bo.overrides = overrides;
+      expr::BindResult bound = expr::bind(parsed, rule_columns(data), bo);
+      throw InputError(std::move(bound.diagnostics), parsed.file.text);
+    }
+    base = bind_at(parsed.file, data, overrides);
+    if (spec.limit_from) limit_from = load_rules(*spec.limit_from, data);
+    if (spec.goal.match) match = load_rules(*spec.goal.match, data);
+    bool found = false;
+    for (const auto& p : base->params) {
+      names.push_back(p.name);
+      if (p.name == spec.param) {
+        q0 = p.value;
+        found = true;
+      }
+    }
+    if (!found) {
+      auto m = closest_match(spec.param, names);
+      fail("unknown-param", fmt::format("{} has no param '{}'", spec.rules.path, spec.param),
+           m ? fmt::format("did you mean '{}'?", *m)
+             : fmt::format("params: {}", fmt::join(names, ", ")));
+    }
+    if (spec.scan_param && std::find(names.begin(), names.end(), *spec.scan_param) == names.end()) {
+      fail("unknown-param", fmt::format("{} has no param '{}'", spec.rules.path, *spec.scan_param));
+    }
+  });
   const grammar::RuleFile& f = parsed.file;
-  const expr::RuleSet base = bind_at(f, data, overrides);
-  std::optional<expr::RuleSet> limit_from;
-  if (spec.limit_from) limit_from = load_rules(*spec.limit_from, data);
-  if (spec.goal.match) {
-    const expr::RuleSet ref = load_rules(*spec.goal.match, data);
-    EvaluateOptions eo;
-    eo.executor = spec.executor;
-    spec.goal.included = count(evaluate({&ref}, data, eo)[0]).included;
+  if (match) {
+    LimitSpec any;
+    any.value = 0.0;
+    spec.goal.included =
+        screen_all(spec, data, *match, any).report.rule_sets.front().counts.included;
     spec.goal.asked =
-        fmt::format("{} {} (which includes {})", spec.goal.asked, ref.path, spec.goal.included);
+        fmt::format("{} {} (which includes {})", spec.goal.asked, match->path, spec.goal.included);
   }
   LimitSpec limit_spec;
   limit_spec.value = spec.limit;
   limit_spec.reference = limit_from ? &*limit_from : nullptr;
   limit_spec.percentile = spec.percentile;
-  std::vector<std::string> names;
-  double q0 = 0.0;
-  bool found = false;
-  for (const auto& p : base.params) {
-    names.push_back(p.name);
-    if (p.name == spec.param) {
-      q0 = p.value;
-      found = true;
-    }
-  }
-  if (!found) {
-    auto m = closest_match(spec.param, names);
-    fail("unknown-param", fmt::format("{} has no param '{}'", spec.rules.path, spec.param),
-         m ? fmt::format("did you mean '{}'?", *m)
-           : fmt::format("params: {}", fmt::join(names, ", ")));
-  }
-  if (spec.scan_param && std::find(names.begin(), names.end(), *spec.scan_param) == names.end()) {
-    fail("unknown-param", fmt::format("{} has no param '{}'", spec.rules.path, *spec.scan_param));
-  }
 
   // The limit threshold, held fixed while tuning: given, from a reference, or from
   // the rule set as written.
   std::string source;
   double limit;
   {
-    std::vector<const expr::RuleSet*> sets = {&base};
-    if (limit_spec.reference) sets.push_back(limit_spec.reference);
-    const auto rows = evaluate(sets, data, scan_options(spec));
-    limit =
-        limit_threshold(limit_spec, limit_spec.reference ? &rows[1] : nullptr, rows[0], &source);
+    const ScreenRun run = screen_all(spec, data, *base, limit_spec);
+    limit = run.report.limit;
+    source = run.report.limit_source;
     if (spec.goal.kind == TuneGoal::Kind::included) {
       // Nothing included leaves the switch-over undefined, and no count above the valid
       // rows exists: say so rather than search.
-      const std::int64_t valid = count(rows[0]).valid;
+      const std::int64_t valid = run.report.rule_sets.front().counts.valid;
       if (spec.goal.included < 1 || spec.goal.included > valid) {
         impossible(spec.goal,
                    fmt::format("a count from 1 to {} (the valid setups of {}) can be asked for",

@@ -2,10 +2,11 @@
 //
 // Exact sweep: when the param enters exactly one requirement, a single comparison,
 // as an additive term with a constant coefficient (q in `EA_CG_z <= m*G + q`), every
-// row's margin is M0 + a q, so each row flips at one breakpoint q_r = -M0/a. Sorting
-// the breakpoints gives the included count and the RPI for every q in O(N log N);
-// the answer is the midpoint of the best gap between neighbouring breakpoints,
-// verified by a full evaluation at that value.
+// row's margin is M0 + a q, so each row flips at one breakpoint q_r = -M0/a. The
+// breakpoints' order statistics and running counts (breakpoints.hpp: binned, a few
+// bins opened) give the included count and the RPI for every q; the answer is the
+// midpoint of the best gap between neighbouring breakpoints, verified by a full
+// evaluation at that value.
 // Otherwise: bracket and bisect on the (assumed monotone) included count, or scan
 // a grid for the RPI, each step a full evaluation.
 #pragma once
@@ -48,6 +49,11 @@ struct TuneSpec {
   int scan_steps = 0;
   exec::Executor* executor =
       nullptr;  // runs every evaluation (not owned; null: the caller's thread)
+  // The ranks of the run (not owned; null: one process). With several, the dataset is
+  // this rank's share of the row groups (io::Dataset::restrict_batches, disjoint, in
+  // rank order, together the whole) and tune() is collective: every rank returns the
+  // result of the whole dataset (breakpoints.hpp, ScreenOptions::reducer).
+  dist::Reducer* reducer = nullptr;
 };
 
 struct TunePoint {
