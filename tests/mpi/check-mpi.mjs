@@ -8,11 +8,14 @@
 //               (node's zlib.crc32), and the summary is printed once
 //   parts       `screen generate --parts 3` (no mpirun): the same
 //   screen-P    `screen RULES DIR --json`, `compare`, `tune` under mpirun -n P print the
-//               JSON one process prints for the one-file dataset
+//               JSON one process prints for the one-file dataset; tune with each goal
+//               (a count, --match-*, --min-rpi), a --range, a scanned second param, and
+//               a param that is no additive offset (bisection, grid scan)
 //   fail-rank   a rank whose part cannot be written (a directory in its place) and a
 //               dataset directory that cannot be created: non-zero exit, the error
 //               printed once, no manifest
-//   fail-part   a screen of a dataset whose part 1 is corrupt: exit 2, the error once
+//   fail-part   a screen and a tune of a dataset whose part 1 is corrupt: exit 2, the
+//               error once
 import { execFileSync, spawnSync } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
@@ -30,10 +33,10 @@ fs.rmSync(work, { recursive: true, force: true });
 fs.mkdirSync(work, { recursive: true });
 const nominal = path.join(root, 'datasets/nominal.toml');
 const genArgs = ['generate', nominal, '-n', '2400', '--seed', '5', '--row-group-size', '400', '-q'];
-const run = (ranks, args) => {
+const run = (ranks, args, extraEnv = {}) => {
   const cmd = ranks ? mpirun : screen;
   const all = ranks ? ['--oversubscribe', '-n', String(ranks), screen, ...args] : args;
-  return spawnSync(cmd, all, { env, encoding: 'utf8', maxBuffer: 1 << 26 });
+  return spawnSync(cmd, all, { env: { ...env, ...extraEnv }, encoding: 'utf8', maxBuffer: 1 << 26 });
 };
 const lit = (s) => `'${String(s).replace(/'/g, "''")}'`;
 const problems = [];
@@ -102,10 +105,22 @@ if (which.startsWith('generate-') || which === 'parts') {
     ['screen --limit', [bench, '@DATA', '--format', 'json', '--limit', '0.5']],
     ['compare', ['compare', bench, fresh, '@DATA', '--format', 'json', '--limit-from', bench]],
     ['tune', ['tune', fresh, '@DATA', '--format', 'json', '--param', 'q', '--match-switchover', bench]],
+    ['tune --min-rpi', ['tune', fresh, '@DATA', '--format', 'json', '--param', 'q', '--min-rpi', '--limit-from', bench]],
+    ['tune --min-rpi --range', ['tune', fresh, '@DATA', '--format', 'json', '--param', 'q', '--min-rpi', '--range', '-5:10']],
+    ['tune --included --range', ['tune', fresh, '@DATA', '--format', 'json', '--param', 'q', '--included', '700', '--range', '0:20']],
+    ['tune scan', ['tune', fresh, '@DATA', '--format', 'json', '--param', 'm=-1400:-600:3', '--param', 'q', '--match-included', bench, '--limit-from', bench]],
+    ['tune scan --min-rpi', ['tune', fresh, '@DATA', '--format', 'json', '--param', 'm=-1400:-600:3', '--param', 'q', '--min-rpi', '--limit', '0.5']],
+    ['tune bisection', ['tune', fresh, '@DATA', '--format', 'json', '--param', 'm', '--included', '900']],
+    ['tune grid', ['tune', fresh, '@DATA', '--format', 'json', '--param', 'm', '--min-rpi', '--range', '-1400:-600']],
   ];
   for (const [name, args] of commands) {
     const alone = run(0, args.map((a) => (a === '@DATA' ? one : a)));
-    const ranked = run(ranks, args.map((a) => (a === '@DATA' ? dir : a)));
+    // The collectives' traffic line (main.cpp) is printed only by a command that ran
+    // across the ranks, not on rank 0 alone.
+    const ranked = run(ranks, args.map((a) => (a === '@DATA' ? dir : a)), { MOUNTSCREEN_MPI_TRAFFIC: '1' });
+    if (ranked.status === 0 && !ranked.stderr.includes(`{"ranks": ${ranks},`)) {
+      problems.push(`${name} on ${ranks} ranks did not run across them: no traffic line in\n${ranked.stderr}`);
+    }
     if (alone.status !== 0) problems.push(`${name} alone: exit ${alone.status}: ${alone.stderr}`);
     if (ranked.status !== 0) problems.push(`${name} on ${ranks} ranks: exit ${ranked.status}: ${ranked.stderr}`);
     if (alone.status !== 0 || ranked.status !== 0) continue;
@@ -159,12 +174,18 @@ if (which.startsWith('generate-') || which === 'parts') {
   const footer = bytes.readUInt32LE(bytes.length - 8);
   bytes.fill(0xff, 4, bytes.length - 8 - footer);
   fs.writeFileSync(part, bytes);
-  const r = run(2, [path.join(root, 'rules/benchmark.req'), dir, '--format', 'json']);
-  const errors = (r.stderr.match(/error\[/g) ?? []).length;
-  if (r.status !== 2 || errors !== 1 || !r.stderr.includes('part-00001.parquet')) {
-    problems.push(`exit ${r.status}, expected 2 with one error naming part-00001.parquet:\n${r.stderr}`);
+  const bench = path.join(root, 'rules/benchmark.req');
+  for (const args of [
+    [bench, dir, '--format', 'json'],
+    ['tune', path.join(root, 'rules/new.req'), dir, '--param', 'q', '--match-switchover', bench],
+  ]) {
+    const r = run(2, args);
+    const errors = (r.stderr.match(/error\[/g) ?? []).length;
+    if (r.status !== 2 || errors !== 1 || !r.stderr.includes('part-00001.parquet')) {
+      problems.push(`${args[0]}: exit ${r.status}, expected 2 with one error naming part-00001.parquet:\n${r.stderr}`);
+    }
   }
-  check('fail-part: a corrupt part on one rank stops every rank, the error printed once');
+  check('fail-part: a corrupt part on one rank stops every rank (screen, tune), the error printed once');
 } else {
   process.stderr.write(`unknown case ${which}\n`);
   process.exit(2);
