@@ -70,8 +70,19 @@ printf 'screen %s rows     P=1 %.3f s (%s rows/s net)   P=2 %.3f s (%s rows/s ne
 # The collectives' bytes on 16 ranks (2 cores: correctness and byte counts, not speed).
 small="$data/mpi_small_16"
 mpirun --oversubscribe -n 16 "$screen" generate datasets/nominal.toml -n 64000 --row-group-size 1000 -q -o "$small/"
-for cmd in "rules/benchmark.req $small" "compare rules/benchmark.req rules/new.req $small --limit-from rules/benchmark.req"; do
+for cmd in "rules/benchmark.req $small" "compare rules/benchmark.req rules/new.req $small --limit-from rules/benchmark.req" \
+    "tune rules/new.req $small --param q --match-switchover rules/benchmark.req" \
+    "tune rules/new.req $small --param q --min-rpi --limit-from rules/benchmark.req" \
+    "tune rules/new.req $small --param q --included 30000"; do
   # shellcheck disable=SC2086
   traffic=$(MOUNTSCREEN_MPI_TRAFFIC=1 mpirun --oversubscribe -n 16 "$screen" $cmd --format json 2>&1 >/dev/null | grep '"ranks"')
   echo "traffic, screen ${cmd%% *} on 16 ranks, 64000 rows: $traffic"
+done
+# tune's exact sweep on the big file: the opened bins of its breakpoints.
+for P in 2 4; do
+  for goal in "--included $((rows / 2))" "--min-rpi --limit 3"; do
+    # shellcheck disable=SC2086
+    traffic=$(MOUNTSCREEN_MPI_TRAFFIC=1 mpirun --oversubscribe -n "$P" "$screen" tune bench/rules/tune_line.req "$dir" --param q $goal --format json 2>&1 >/dev/null | grep '"ranks"')
+    echo "traffic, tune $goal on $P ranks, $rows rows: $traffic"
+  done
 done
