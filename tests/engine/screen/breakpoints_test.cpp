@@ -156,11 +156,18 @@ void expect_same(const Answers& got, const Answers& want, const std::string& wha
   EXPECT_EQ(got.fewest, want.fewest) << what;
 }
 
+// Bins opened at once (the default), or binned again down to bins of at most 8 or 2
+// breakpoints (finer levels, up to the bins of equal breakpoints).
+const std::vector<std::uint64_t> kOpenRows = {BreakpointSweep::kOpenRows, 8, 2};
+
 TEST(BreakpointSweep, OneProcessAnswersAsTheSortedArray) {
   for (int kind = 0; kind < 3; ++kind) {
     const Data d = make(kind, 400, 11 + static_cast<unsigned>(kind));
-    BreakpointSweep sweep(d.b, d.above, nullptr, nullptr);
-    expect_same(ask(sweep), expected(d), "kind " + std::to_string(kind));
+    for (const std::uint64_t open_rows : kOpenRows) {
+      BreakpointSweep sweep(d.b, d.above, nullptr, nullptr, open_rows);
+      expect_same(ask(sweep), expected(d),
+                  "kind " + std::to_string(kind) + ", open_rows " + std::to_string(open_rows));
+    }
   }
 }
 
@@ -170,16 +177,19 @@ TEST(BreakpointSweep, RanksAnswerAsOneProcess) {
     const Answers want = expected(d);
     for (const int ranks : {1, 2, 3}) {
       for (const bool empty_middle : {false, true}) {
-        std::vector<Answers> got(static_cast<std::size_t>(ranks));
-        fixtures::ThreadRanks(ranks).run([&](dist::Reducer& reducer) {
-          const Data mine = share(d, ranks, reducer.rank(), empty_middle);
-          BreakpointSweep sweep(mine.b, mine.above, nullptr, &reducer);
-          got[static_cast<std::size_t>(reducer.rank())] = ask(sweep);
-        });
-        for (int r = 0; r < ranks; ++r) {
-          expect_same(got[static_cast<std::size_t>(r)], want,
-                      "kind " + std::to_string(kind) + ", rank " + std::to_string(r) + " of " +
-                          std::to_string(ranks) + (empty_middle ? ", middle rank empty" : ""));
+        for (const std::uint64_t open_rows : {BreakpointSweep::kOpenRows, std::uint64_t{8}}) {
+          std::vector<Answers> got(static_cast<std::size_t>(ranks));
+          fixtures::ThreadRanks(ranks).run([&](dist::Reducer& reducer) {
+            const Data mine = share(d, ranks, reducer.rank(), empty_middle);
+            BreakpointSweep sweep(mine.b, mine.above, nullptr, &reducer, open_rows);
+            got[static_cast<std::size_t>(reducer.rank())] = ask(sweep);
+          });
+          for (int r = 0; r < ranks; ++r) {
+            expect_same(got[static_cast<std::size_t>(r)], want,
+                        "kind " + std::to_string(kind) + ", rank " + std::to_string(r) + " of " +
+                            std::to_string(ranks) + (empty_middle ? ", middle rank empty" : "") +
+                            ", open_rows " + std::to_string(open_rows));
+          }
         }
       }
     }
@@ -206,6 +216,15 @@ TEST(BreakpointSweep, NanBreakpointsAreDropped) {
   // Gap 1 ([1, 2)) includes the row above the limit (one more misjudged), gap 2 also
   // the one below (back to none): gap 0 and gap 2 tie, and the lower is taken.
   EXPECT_EQ(sweep.fewest_misjudged(-kInf, kInf), 0U);
+}
+
+TEST(BreakpointSweep, EqualBreakpoints) {
+  // One value 50 times (one bin, however fine): the only gaps are 0 and 50.
+  const Data d{std::vector<double>(50, 3.0), std::vector<std::uint8_t>(50, 0)};
+  for (const std::uint64_t open_rows : kOpenRows) {
+    BreakpointSweep sweep(d.b, d.above, nullptr, nullptr, open_rows);
+    expect_same(ask(sweep), expected(d), "open_rows " + std::to_string(open_rows));
+  }
 }
 
 TEST(BreakpointSweep, OpensOnlyTheBinsThatCanHoldTheFewestMisjudged) {
