@@ -68,7 +68,7 @@ mountscreen_add_test(ranges_test SOURCES expr/ranges_test.cpp LIBS mountscreen_e
 mountscreen_add_test(evaluation_test SOURCES screen/evaluation_test.cpp LIBS mountscreen_screen mountscreen_test_support)
 mountscreen_add_test(metrics_test SOURCES screen/metrics_test.cpp LIBS mountscreen_screen)
 mountscreen_add_test(breakpoints_test SOURCES screen/breakpoints_test.cpp LIBS mountscreen_screen mountscreen_test_support)
-mountscreen_add_test(tune_test SOURCES screen/tune_test.cpp LIBS mountscreen_screen mountscreen_test_support)
+mountscreen_add_test(tune_test SOURCES screen/tune_test.cpp LIBS mountscreen_report mountscreen_test_support)
 mountscreen_add_test(screening_test SOURCES screen/screening_test.cpp LIBS mountscreen_report mountscreen_test_support)
 mountscreen_add_test(request_test SOURCES screen/request_test.cpp LIBS mountscreen_screen mountscreen_test_support)
 mountscreen_add_test(metric_bins_test SOURCES screen/metric_bins_test.cpp LIBS mountscreen_screen)

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "engine/io/parquet/writer.hpp"
+#include "engine/report/tune_text.hpp"
 #include "engine/screen/request.hpp"
 #include "tests/support/files.hpp"
 #include "tests/support/thread_ranks.hpp"
@@ -31,14 +32,8 @@ std::string write_rows(const std::string& dir) {
   io::parquet::ParquetWriter w(path, schema, wo);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  io::Table t;
+  io::Table t = io::empty_table(schema);
   t.num_rows = kRows;
-  for (const auto& d : schema) {
-    io::Column c;
-    c.descriptor = d;
-    c.values = io::make_values(d.value_type);
-    t.columns.push_back(std::move(c));
-  }
   for (std::size_t i = 0; i < kRows; ++i) {
     const double x = std::round(u(rng) * 400.0) / 4.0, y = u(rng);
     t.columns[0].as<double>().push_back(x);
@@ -65,24 +60,6 @@ struct Tune : ::testing::Test {
     return s;
   }
 };
-
-void expect_same(const TunePoint& a, const TunePoint& b, const std::string& what) {
-  EXPECT_EQ(a.params, b.params) << what;
-  EXPECT_EQ(a.lo, b.lo) << what;
-  EXPECT_EQ(a.hi, b.hi) << what;
-  EXPECT_EQ(a.included, b.included) << what;
-  EXPECT_EQ(a.rpi, b.rpi) << what;
-  EXPECT_EQ(a.limit, b.limit) << what;
-  EXPECT_EQ(a.achieved, b.achieved) << what;
-}
-
-void expect_same(const TuneResult& a, const TuneResult& b, const std::string& what) {
-  EXPECT_EQ(a.method, b.method) << what;
-  EXPECT_EQ(a.limit_source, b.limit_source) << what;
-  expect_same(a.best, b.best, what);
-  ASSERT_EQ(a.scan.size(), b.scan.size()) << what;
-  for (std::size_t i = 0; i < a.scan.size(); ++i) expect_same(a.scan[i], b.scan[i], what);
-}
 
 TEST_F(Tune, RanksGiveTheOneProcessResult) {
   std::vector<std::pair<std::string, TuneSpec>> specs;
@@ -128,9 +105,10 @@ TEST_F(Tune, RanksGiveTheOneProcessResult) {
         on_rank.reducer = &reducer;
         got[static_cast<std::size_t>(reducer.rank())] = tune(on_rank, mine);
       });
+      // The JSON `screen tune --format json` prints: every figure of the result.
       for (int r = 0; r < ranks; ++r) {
-        expect_same(got[static_cast<std::size_t>(r)], alone,
-                    name + ", rank " + std::to_string(r) + " of " + std::to_string(ranks));
+        EXPECT_EQ(report::render_json(got[static_cast<std::size_t>(r)]), report::render_json(alone))
+            << name << ", rank " << r << " of " << ranks;
       }
     }
   }
