@@ -131,6 +131,20 @@ if (which.startsWith('generate-') || which === 'parts') {
       problems.push(`${name}: the JSON differs\n    alone: ${JSON.stringify(a).slice(0, 600)}\n    ranks: ${JSON.stringify(b).slice(0, 600)}`);
     }
   }
+  // Goals that cannot be met: the same exit code (1: the nearest count, 2: bad input),
+  // the same output, and the error once.
+  for (const args of [
+    ['tune', fresh, '@DATA', '--format', 'json', '--param', 'q', '--included', '100', '--range', '3:3'],
+    ['tune', fresh, '@DATA', '--format', 'json', '--param', 'q', '--included', '99999'],
+  ]) {
+    const alone = run(0, args.map((a) => (a === '@DATA' ? one : a)));
+    const ranked = run(ranks, args.map((a) => (a === '@DATA' ? dir : a)));
+    const errors = (r) => (r.stderr.match(/error\[/g) ?? []).length;
+    const same = alone.stdout.replaceAll(one, '@DATA') === ranked.stdout.replaceAll(dir, '@DATA');
+    if (alone.status === 0 || ranked.status !== alone.status || !same || errors(ranked) !== errors(alone)) {
+      problems.push(`${args.slice(5).join(' ')}: alone exit ${alone.status} with ${errors(alone)} errors, on ${ranks} ranks exit ${ranked.status} with ${errors(ranked)}${same ? '' : ', another output'}:\n${ranked.stderr}`);
+    }
+  }
   check(`${which}: screen, compare and tune on ${ranks} ranks print the one-process JSON`);
 } else if (which === 'fail-rank') {
   const dir = path.join(work, 'parts');
