@@ -60,7 +60,9 @@ class BreakpointSweep {
   std::uint64_t nearest_usable(std::uint64_t want, double slo, double shi);
   // The usable gap k with the fewest misjudged rows: included above the limit plus
   // excluded below it, i.e. the least above(k) - below(k) over the first k breakpoints;
-  // the lowest such k; 0 when no gap is usable.
+  // the lowest such k; 0 when no gap is usable. The gaps at the bins' edges are known
+  // from the counts; inside a bin the count is bounded by those at its edges less its
+  // rows, and only the bins whose bound can beat the best edge are searched.
   std::uint64_t fewest_misjudged(double slo, double shi);
 
  private:
