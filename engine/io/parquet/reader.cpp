@@ -6,7 +6,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -395,11 +394,9 @@ class ChunkDecoder {
   Column decode(Column reuse = {});
   // DOUBLE values go to `allocate(rows)` (called once the row count is checked)
   // instead of the Column's vector: for read_double_chunk. The returned Column then
-  // carries only the validity. `headroom` bytes before the returned pointer are the
-  // decoder's to overwrite (see direct_page).
-  void decode_into(std::function<double*(std::size_t rows)> allocate, std::size_t headroom) {
+  // carries only the validity.
+  void decode_into(std::function<double*(std::size_t rows)> allocate) {
     allocate_ = std::move(allocate);
-    headroom_ = headroom;
   }
 
  private:
@@ -415,11 +412,6 @@ class ChunkDecoder {
   void read_dictionary(std::span<const std::uint8_t> data, std::size_t n);
   void data_page(std::span<const std::uint8_t> values, std::span<const std::uint8_t> levels,
                  bool levels_prefixed, std::size_t n, int encoding);
-  bool direct_page(std::span<const std::uint8_t> in, std::size_t out_size,
-                   std::span<const std::uint8_t> levels, bool levels_prefixed, std::size_t n,
-                   int encoding);
-  std::span<const std::uint8_t> decompress_to_scratch(std::span<const std::uint8_t> in,
-                                                      std::size_t out_size);
   void indices(std::span<const std::uint8_t> data, std::size_t n, std::size_t dict_size);
   std::size_t read_levels(std::span<const std::uint8_t> levels, std::size_t n);
   template <class T>
@@ -448,7 +440,6 @@ class ChunkDecoder {
 
   std::function<double*(std::size_t)> allocate_;  // see decode_into
   double* direct_ = nullptr;
-  std::size_t headroom_ = 0;  // bytes before the values the decoder may overwrite
 };
 
 void ChunkDecoder::indices(std::span<const std::uint8_t> data, std::size_t n,
@@ -696,81 +687,6 @@ void ChunkDecoder::data_page(std::span<const std::uint8_t> values,
   row_ += n;
 }
 
-std::span<const std::uint8_t> ChunkDecoder::decompress_to_scratch(std::span<const std::uint8_t> in,
-                                                                  std::size_t out_size) {
-  ws_.scratch.resize(out_size);
-  try {
-    ws_.decompressor.run(meta_.codec, in, ws_.scratch);
-  } catch (const CodecError& e) {
-    page_fail("parquet-bad-compressed-data", e.what());
-  }
-  return ws_.scratch;
-}
-
-// A PLAIN page of fixed-width values, none of them NULL, decompresses straight into its
-// rows: no page buffer, no copy (on this project's virtual machines the page buffer's
-// fresh memory and the copy were a fifth of a scan's time). A v1 page's definition
-// levels come first in the same stream, so they land in the `prefix` bytes before the
-// page's rows: the headroom for the first page, the previous page's last values for the
-// others, saved and put back. False (nothing done) when the page is not such a page or
-// there is no room; then the general path decodes it. `in` decompresses to `out_size`
-// bytes; `levels` are a v2 page's (uncompressed, apart); `prefixed`: a v1 page.
-bool ChunkDecoder::direct_page(std::span<const std::uint8_t> in, std::size_t out_size,
-                               std::span<const std::uint8_t> levels, bool prefixed, std::size_t n,
-                               int encoding) {
-  // A v1 page's level prefix: 4 bytes of length, then one RLE run for a page without
-  // NULLs (a varint header and a byte); longer ones take the general path.
-  constexpr std::size_t kMaxPrefix = 32;
-  if (static_cast<Encoding>(encoding) != Encoding::plain || n > rows_ - row_) return false;
-  return std::visit(
-      [&](auto& out) -> bool {
-        using V = std::decay_t<decltype(out)>;
-        if constexpr (std::is_same_v<V, StringVector> ||
-                      std::is_same_v<V, std::vector<std::uint8_t>>) {
-          return false;  // not fixed-width bytes (booleans are bit-packed)
-        } else {
-          using T = typename V::value_type;
-          const std::size_t bytes = n * sizeof(T);
-          const bool optional = leaf_.max_definition_level > 0;
-          if (out_size < bytes) return false;
-          const std::size_t prefix = out_size - bytes;
-          // Only a v1 page of an optional column has levels in its stream (at least their
-          // 4-byte length); the others have none.
-          const bool levels_first = prefixed && optional;
-          if (levels_first ? prefix < 4 : prefix != 0) return false;
-          auto* const rows = reinterpret_cast<std::uint8_t*>(values_base(out) + row_);
-          const std::size_t room = (direct_ != nullptr ? headroom_ : 0) + row_ * sizeof(T);
-          if (prefix > kMaxPrefix || prefix > room) return false;
-          if (optional && !prefixed && read_levels(levels, n) != n) return false;
-          std::uint8_t* const dst = rows - prefix;
-          std::array<std::uint8_t, kMaxPrefix> saved{};
-          std::memcpy(saved.data(), dst, prefix);
-          try {
-            ws_.decompressor.run(meta_.codec, in, std::span<std::uint8_t>(dst, out_size));
-          } catch (const CodecError& e) {
-            page_fail("parquet-bad-compressed-data", e.what());
-          }
-          bool whole = true;
-          if (levels_first) {
-            std::uint32_t len = 0;
-            std::memcpy(&len, dst, 4);
-            whole = len == prefix - 4 && read_levels({dst + 4, len}, n) == n;
-          }
-          if (!whole) {
-            // Levels laid out otherwise, or NULLs: the general path, from a copy.
-            ws_.scratch.assign(dst, dst + out_size);
-            std::memcpy(dst, saved.data(), prefix);
-            data_page(ws_.scratch, ws_.scratch, true, n, encoding);
-            return true;
-          }
-          std::memcpy(dst, saved.data(), prefix);
-          row_ += n;
-          return true;
-        }
-      },
-      column_.values);
-}
-
 Column ChunkDecoder::decode(Column reuse) {
   const std::string& file = src_.name();
   column_ = std::move(reuse);
@@ -894,11 +810,20 @@ Column ChunkDecoder::decode(Column reuse) {
     }
     const auto usize = static_cast<std::size_t>(ph.uncompressed_page_size);
     try {
+      auto decompress_to = [&](std::span<const std::uint8_t> in, std::size_t out_size) {
+        ws_.scratch.resize(out_size);
+        try {
+          ws_.decompressor.run(meta_.codec, in, ws_.scratch);
+        } catch (const CodecError& e) {
+          page_fail("parquet-bad-compressed-data", e.what());
+        }
+        return std::span<const std::uint8_t>(ws_.scratch);
+      };
       if (page_type == PageType::dictionary_page) {
         if (!ph.dictionary) page_fail("parquet-corrupt-page", "a dictionary page lacks its header");
         if (ph.dictionary->num_values < 0)
           page_fail("parquet-corrupt-page", "negative dictionary size");
-        const auto data = decompress_to_scratch(body, usize);
+        const auto data = decompress_to(body, usize);
         read_dictionary(data, static_cast<std::size_t>(ph.dictionary->num_values));
       } else if (page_type == PageType::data_page) {
         if (!ph.data) page_fail("parquet-corrupt-page", "a data page lacks its header");
@@ -910,10 +835,8 @@ Column ChunkDecoder::decode(Column reuse) {
                                 encoding_name(ph.data->definition_level_encoding)));
         }
         const auto n = static_cast<std::size_t>(ph.data->num_values);
-        if (!direct_page(body, usize, {}, true, n, ph.data->encoding)) {
-          const auto data = decompress_to_scratch(body, usize);
-          data_page(data, data, true, n, ph.data->encoding);
-        }
+        const auto data = decompress_to(body, usize);
+        data_page(data, data, true, n, ph.data->encoding);
       } else {
         if (!ph.data_v2) page_fail("parquet-corrupt-page", "a V2 data page lacks its header");
         const DataPageHeaderV2& h = *ph.data_v2;
@@ -933,11 +856,8 @@ Column ChunkDecoder::decode(Column reuse) {
         const auto levels = body.subspan(static_cast<std::size_t>(h.repetition_levels_byte_length),
                                          static_cast<std::size_t>(h.definition_levels_byte_length));
         std::span<const std::uint8_t> values = body.subspan(lv);
-        if (!compressed) {
-          data_page(values, levels, false, n, h.encoding);
-        } else if (!direct_page(values, usize - lv, levels, false, n, h.encoding)) {
-          data_page(decompress_to_scratch(values, usize - lv), levels, false, n, h.encoding);
-        }
+        if (compressed) values = decompress_to(values, usize - lv);
+        data_page(values, levels, false, n, h.encoding);
       }
     } catch (const DecodeError& e) {
       page_fail("parquet-corrupt-page", e.what());
@@ -1156,7 +1076,7 @@ void ParquetReader::read_chunk(std::size_t group, std::size_t column, Column& ou
 }
 
 double* DoubleChunk::allocate(std::size_t rows) {
-  double* const storage = buffer_.get(kHeadroom + rows) + kHeadroom;
+  double* const storage = buffer_.get(rows);
   rows_ = rows;
   return storage;
 }
@@ -1169,8 +1089,7 @@ void ParquetReader::read_double_chunk(std::size_t group, std::size_t column, Dou
   }
   ChunkDecoder dec = impl_->decoder(group, leaf, worker, "read_double_chunk");
   out.rows_ = 0;
-  dec.decode_into([&out](std::size_t rows) { return out.allocate(rows); },
-                  DoubleChunk::kHeadroom * sizeof(double));
+  dec.decode_into([&out](std::size_t rows) { return out.allocate(rows); });
   Column validity;
   validity.validity = std::move(out.validity_);
   out.validity_ = std::move(dec.decode(std::move(validity)).validity);

@@ -113,18 +113,13 @@ class OverwrittenBuffer {
 // stay valid until it is read into again.
 class DoubleChunk {
  public:
-  [[nodiscard]] const double* values() const {
-    return buffer_.data() != nullptr ? buffer_.data() + kHeadroom : nullptr;
-  }
+  [[nodiscard]] const double* values() const { return buffer_.data(); }
   [[nodiscard]] const std::vector<std::uint8_t>& validity() const { return validity_; }
   [[nodiscard]] std::size_t size() const { return rows_; }
 
  private:
   friend class ParquetReader;
-  // Values before the first row that the decoder may overwrite: a page's definition
-  // levels are decompressed there, in front of its values (reader.cpp, direct_page).
-  static constexpr std::size_t kHeadroom = 4;
-  // Room for `rows` values, after the headroom.
+  // Room for `rows` values.
   double* allocate(std::size_t rows);
   detail::OverwrittenBuffer<double> buffer_;
   std::size_t rows_ = 0;  // values
