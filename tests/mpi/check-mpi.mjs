@@ -27,7 +27,9 @@ if (!which) {
   process.stderr.write('usage: node check-mpi.mjs SCREEN MPIRUN OUTDIR REPO_ROOT CASE\n');
   process.exit(2);
 }
-const env = { ...process.env, OMPI_ALLOW_RUN_AS_ROOT: '1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM: '1', OMPI_MCA_rmaps_base_oversubscribe: '1' };
+// OMPI_MCA_mtl: without the Omni-Path/OFI transports this machine lacks, whose start-up
+// costs each mpirun about 0.3 s (docs/scaling.md).
+const env = { OMPI_MCA_mtl: '^psm,psm2,ofi', ...process.env, OMPI_ALLOW_RUN_AS_ROOT: '1', OMPI_ALLOW_RUN_AS_ROOT_CONFIRM: '1', OMPI_MCA_rmaps_base_oversubscribe: '1' };
 const work = path.join(outdir, which);
 fs.rmSync(work, { recursive: true, force: true });
 fs.mkdirSync(work, { recursive: true });
@@ -161,10 +163,13 @@ if (which.startsWith('generate-') || which === 'parts') {
   }
   if (fs.existsSync(path.join(dir, 'manifest.json'))) problems.push('a manifest was written');
   // Rank 1 fails at the end of its first part: rank 0, with parts 0, 2, 4, stops at its
-  // next chunk instead of writing its last part.
+  // next chunk instead of writing its last part. The parts are large (8,000 rows, about
+  // 0.2 s each) so that rank 0's two further parts outlast the failure's announcement
+  // even when the machine is busy and the ranks oversubscribed.
   const early = path.join(work, 'early');
   fs.mkdirSync(path.join(early, 'part-00001.parquet'), { recursive: true });
-  const r3 = run(2, [...genArgs, '--parts', '6', '-o', early]);
+  const bigArgs = genArgs.map((a) => (a === '2400' ? '48000' : a));
+  const r3 = run(2, [...bigArgs, '--parts', '6', '-o', early]);
   if (r3.status === 0 || (r3.stderr.match(/error\[/g) ?? []).length !== 1) {
     problems.push(`a rank failing early: exit ${r3.status}, expected one error:\n${r3.stderr}`);
   }
