@@ -368,7 +368,10 @@ std::vector<Leaf> leaves_of(const Footer& footer, const std::string& file) {
 
 // Scratch buffers reused from chunk to chunk and row group to row group: fresh
 // multi-megabyte buffers cost a page fault per 4 KiB on every use, which would be
-// most of the time spent reading.
+// most of the time spent reading. Pages decompress into `scratch`, which stays in
+// cache, and are copied to their rows from there: zstd reads back what it has just
+// written, and writing straight into the batch's values (out of cache on a large
+// file) makes it slower than the copy costs.
 struct Workspace {
   // Grown with an eighth of headroom: the column chunks of one file, a few percent
   // apart in size, share one allocation (a std::vector doubled, and copied, for a
