@@ -394,6 +394,7 @@ void BinnedMetric::share(std::size_t first, std::size_t count) {
       std::uint64_t n = 0;
       std::memcpy(&n, bytes.data() + at, sizeof n);
       at += sizeof n;
+      if (n == 0) continue;  // memcpy wants valid pointers even for no bytes
       const std::size_t old = o.values.size();
       o.values.resize(old + n);
       o.included.resize(old + n);
