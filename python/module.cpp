@@ -64,11 +64,32 @@ io::Table read_all(const io::parquet::ParquetReader& reader,
   return out;
 }
 
+// `screen generate`'s --compression and --row-group-size, as keyword arguments.
+io::parquet::Compression compression_argument(const std::string& name) {
+  if (name == "zstd") return io::parquet::Compression::zstd;
+  if (name == "snappy") return io::parquet::Compression::snappy;
+  if (name == "none") return io::parquet::Compression::none;
+  Diagnostic d;
+  d.code = "generate-bad-option";
+  d.message = fmt::format("compression '{}' is not zstd, snappy or none", name);
+  d.hint = "compression=\"zstd\" (the default), \"snappy\" or \"none\"";
+  throw InputError(std::move(d));
+}
+
 py::object generate_dataset(py::handle setup_arg, std::optional<std::uint64_t> n,
                             std::optional<std::uint64_t> seed, std::optional<std::string> method,
-                            std::optional<int> threads, py::object out) {
+                            std::optional<int> threads, py::object out,
+                            const std::string& compression, std::int64_t row_group_size) {
   const SourceArgument source = setup_argument(setup_arg);
   const std::string out_path = out.is_none() ? std::string() : path_argument(out, "out");
+  const io::parquet::Compression codec = compression_argument(compression);
+  if (row_group_size < 1) {
+    Diagnostic d;
+    d.code = "generate-bad-option";
+    d.message = fmt::format("row_group_size {} is not a positive number of rows", row_group_size);
+    d.hint = "e.g. row_group_size=32768 (the default)";
+    throw InputError(std::move(d));
+  }
   std::optional<Setup> setup;
   generate::Summary summary;
   std::optional<io::Table> table;
@@ -82,6 +103,8 @@ py::object generate_dataset(py::handle setup_arg, std::optional<std::uint64_t> n
     g.end = spec.n;
     g.executor = &executor;
     g.program_version = MOUNTSCREEN_VERSION;
+    g.row_group_rows = static_cast<std::size_t>(row_group_size);
+    g.compression = codec;
     if (!out_path.empty()) {
       // As `screen generate -o OUT` writes it: the same bytes for the same setup file.
       const bool csv = io::table_format(out_path, "out") == io::TableFormat::csv;
@@ -179,8 +202,10 @@ PYBIND11_MODULE(_mountscreen, m) {
   m.def("generate", &generate_dataset, py::arg("setup"), py::kw_only(), py::arg("n") = py::none(),
         py::arg("seed") = py::none(), py::arg("method") = py::none(),
         py::arg("threads") = py::none(), py::arg("out") = py::none(),
+        py::arg("compression") = "zstd", py::arg("row_group_size") = 32 * 1024,
         "Samples the setup's design and analyses every point: a dict of column -> NumPy array, "
-        "or, with out=, the file `screen generate -o OUT` writes (same bytes) and a summary dict.");
+        "or, with out=, the file `screen generate -o OUT` writes (same bytes; compression= and "
+        "row_group_size= as its --compression and --row-group-size) and a summary dict.");
   m.def("_read", &read_table, py::arg("path"), py::arg("columns") = py::none(),
         py::arg("threads") = py::none());
   m.def("write", &write_table, py::arg("path"), py::arg("columns"), py::kw_only(),

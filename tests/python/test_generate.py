@@ -16,6 +16,18 @@ def test_out_writes_the_bytes_the_cli_writes(tmp_path):
     assert sum(summary["rows_by_status"].values()) == 3000
 
 
+def test_compression_and_row_groups_are_the_cli_options(tmp_path):
+    cli = tmp_path / "cli.parquet"
+    run_screen("generate", NOMINAL, "-n", 2500, "--seed", 4, "--compression", "snappy",
+               "--row-group-size", 700, "-o", cli, "--quiet")
+    ours = tmp_path / "ours.parquet"
+    mountscreen.generate(NOMINAL, n=2500, seed=4, compression="snappy", row_group_size=700, out=ours)
+    assert ours.read_bytes() == cli.read_bytes()
+    zstd = tmp_path / "zstd.parquet"
+    mountscreen.generate(NOMINAL, n=2500, seed=4, out=zstd)
+    assert zstd.read_bytes() != cli.read_bytes()  # the options changed the file
+
+
 def test_out_csv_is_the_cli_csv(tmp_path):
     cli = tmp_path / "cli.csv"
     run_screen("generate", NOMINAL, "-n", 500, "-o", cli, "--quiet")
@@ -51,6 +63,10 @@ def test_bad_overrides_are_input_errors():
     assert caught.value.diagnostics[0]["code"] == "generate-bad-option"
     with pytest.raises(mountscreen.InputError, match="sobol"):
         mountscreen.generate(NOMINAL, n=10, method="random")
+    for bad in ({"compression": "lz4"}, {"row_group_size": 0}):
+        with pytest.raises(mountscreen.InputError) as caught:
+            mountscreen.generate(NOMINAL, n=10, out="never.parquet", **bad)
+        assert caught.value.diagnostics[0]["code"] == "generate-bad-option", bad
     with pytest.raises(mountscreen.InputError) as caught:
         mountscreen.generate(NOMINAL, n=10, out="x.xlsx")
     assert caught.value.diagnostics[0]["code"] == "unknown-output-format"
