@@ -68,24 +68,25 @@ void add_limit_options(CLI::App* sub, LimitOptions& o) {
       ->check(CLI::Range(0.0, 100.0));
 }
 
-std::optional<std::pair<std::size_t, std::size_t>> rank_parts(const std::string& data,
-                                                              const dist::Reducer& reducer) {
-  std::error_code ec;
-  if (reducer.size() == 1 || !std::filesystem::is_directory(data, ec)) return std::nullopt;
-  const std::optional<io::Manifest> m = io::read_manifest(data);
+io::Dataset open_rank_share(const std::string& path, exec::Executor* executor,
+                            Diagnostics* warnings, const dist::Reducer& reducer) {
+  if (reducer.size() == 1) return io::Dataset::open(path, executor, warnings);
   const auto ranks = static_cast<std::uint64_t>(reducer.size());
-  if (!m || m->parts.size() < ranks) return std::nullopt;
-  const dist::Range r =
-      dist::part_range(m->parts.size(), ranks, static_cast<std::uint64_t>(reducer.rank()));
-  return std::pair{static_cast<std::size_t>(r.begin), static_cast<std::size_t>(r.end)};
-}
-
-void take_rank_share(io::Dataset& data, const std::string& path, const dist::Reducer& reducer) {
-  if (reducer.size() == 1 || rank_parts(path, reducer)) return;
-  const dist::Range mine =
-      dist::part_range(data.num_batches(), static_cast<std::uint64_t>(reducer.size()),
-                       static_cast<std::uint64_t>(reducer.rank()));
+  const auto rank = static_cast<std::uint64_t>(reducer.rank());
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    if (const std::optional<io::Manifest> m = io::read_manifest(path);
+        m && m->parts.size() >= ranks) {
+      const dist::Range r = dist::part_range(m->parts.size(), ranks, rank);
+      return io::Dataset::open(
+          path, executor, warnings,
+          std::pair{static_cast<std::size_t>(r.begin), static_cast<std::size_t>(r.end)});
+    }
+  }
+  io::Dataset data = io::Dataset::open(path, executor, warnings);
+  const dist::Range mine = dist::part_range(data.num_batches(), ranks, rank);
   data.restrict_batches(mine.begin, mine.end - mine.begin);
+  return data;
 }
 
 namespace {
@@ -155,7 +156,7 @@ int run(const ScreenCliOptions& opt, bool compare, dist::Reducer& reducer) {
   reducer.settled([&] {
     if (ranks) refuse_across_ranks(opt);
     if (!opt.explain.empty()) io::table_format(opt.explain, "--explain");  // before any work
-    dataset = io::Dataset::open(opt.data, &executor, &warnings, rank_parts(opt.data, reducer));
+    dataset = open_rank_share(opt.data, &executor, &warnings, reducer);
     ro.scatter = report::resolve_scatter(opt.scatter, *dataset);  // before any screening work
     ro.max_points = opt.report_max_points;
     const auto overrides = parse_sets(opt.sets, opt.rule_files);
@@ -165,7 +166,6 @@ int run(const ScreenCliOptions& opt, bool compare, dist::Reducer& reducer) {
   });
   if (reducer.rank() == 0) std::fputs(render_text(warnings).c_str(), stderr);
   io::Dataset& data = *dataset;
-  take_rank_share(data, opt.data, reducer);
   request.reducer = ranks ? &reducer : nullptr;  // one process: exactly the path without MPI
   request.limit = opt.limit.limit;
   if (!opt.limit.limit_from.empty())

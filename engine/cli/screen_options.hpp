@@ -30,14 +30,11 @@ void add_limit_options(CLI::App* sub, LimitOptions& o);
 std::vector<std::map<std::string, double>> parse_sets(const std::vector<std::string>& sets,
                                                       const std::vector<std::string>& files);
 
-// A rank's share of a partitioned dataset with at least as many parts as ranks: its
-// own contiguous run of parts, whose footers alone it reads (docs/scaling.md); the
-// `parts` argument of io::Dataset::open. None for one rank, a file, or fewer parts
-// than ranks (then take_rank_share takes its run of row groups).
-std::optional<std::pair<std::size_t, std::size_t>> rank_parts(const std::string& data,
-                                                              const dist::Reducer& reducer);
-// Restricts `data` (opened from `path` with rank_parts) to this rank's contiguous run of
-// row groups when it was not opened as a run of parts; nothing for one rank.
-void take_rank_share(io::Dataset& data, const std::string& path, const dist::Reducer& reducer);
+// The dataset at `path` as this rank reads it (one process: all of it). A partitioned
+// dataset with at least as many parts as ranks: the rank's own contiguous run of parts,
+// whose footers alone it reads (docs/scaling.md); else the rank's contiguous run of row
+// groups (io::Dataset::restrict_batches). Throws as io::Dataset::open.
+io::Dataset open_rank_share(const std::string& path, exec::Executor* executor,
+                            Diagnostics* warnings, const dist::Reducer& reducer);
 
 }  // namespace mountscreen::cli

@@ -122,11 +122,10 @@ int run(const TuneCliOptions& opt, dist::Reducer& reducer) {
   // Bad input is bad on every rank alike: settled, so that rank 0 alone prints it.
   reducer.settled([&] {
     spec = tune_spec(opt);
-    dataset = io::Dataset::open(opt.data, &executor, &warnings, rank_parts(opt.data, reducer));
+    dataset = open_rank_share(opt.data, &executor, &warnings, reducer);
   });
   if (reducer.rank() == 0) std::fputs(render_text(warnings).c_str(), stderr);
   io::Dataset& data = *dataset;
-  take_rank_share(data, opt.data, reducer);
   spec.executor = &executor;
   spec.reducer = &reducer;
   screen::TuneResult r;
