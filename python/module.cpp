@@ -64,16 +64,21 @@ io::Table read_all(const io::parquet::ParquetReader& reader,
   return out;
 }
 
-// `screen generate`'s --compression and --row-group-size, as keyword arguments.
+[[noreturn]] void bad_generate(std::string message, std::string hint) {
+  Diagnostic d;
+  d.code = "generate-bad-option";
+  d.message = std::move(message);
+  d.hint = std::move(hint);
+  throw InputError(std::move(d));
+}
+
+// `screen generate`'s --compression, as a keyword argument.
 io::parquet::Compression compression_argument(const std::string& name) {
   if (name == "zstd") return io::parquet::Compression::zstd;
   if (name == "snappy") return io::parquet::Compression::snappy;
   if (name == "none") return io::parquet::Compression::none;
-  Diagnostic d;
-  d.code = "generate-bad-option";
-  d.message = fmt::format("compression '{}' is not zstd, snappy or none", name);
-  d.hint = "compression=\"zstd\" (the default), \"snappy\" or \"none\"";
-  throw InputError(std::move(d));
+  bad_generate(fmt::format("compression '{}' is not zstd, snappy or none", name),
+               "compression=\"zstd\" (the default), \"snappy\" or \"none\"");
 }
 
 py::object generate_dataset(py::handle setup_arg, std::optional<std::uint64_t> n,
@@ -84,11 +89,8 @@ py::object generate_dataset(py::handle setup_arg, std::optional<std::uint64_t> n
   const std::string out_path = out.is_none() ? std::string() : path_argument(out, "out");
   const io::parquet::Compression codec = compression_argument(compression);
   if (row_group_size < 1) {
-    Diagnostic d;
-    d.code = "generate-bad-option";
-    d.message = fmt::format("row_group_size {} is not a positive number of rows", row_group_size);
-    d.hint = "e.g. row_group_size=32768 (the default)";
-    throw InputError(std::move(d));
+    bad_generate(fmt::format("row_group_size {} is not a positive number of rows", row_group_size),
+                 "e.g. row_group_size=32768 (the default)");
   }
   std::optional<Setup> setup;
   generate::Summary summary;
