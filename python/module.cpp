@@ -65,11 +65,7 @@ io::Table read_all(const io::parquet::ParquetReader& reader,
 }
 
 [[noreturn]] void bad_generate(std::string message, std::string hint) {
-  Diagnostic d;
-  d.code = "generate-bad-option";
-  d.message = std::move(message);
-  d.hint = std::move(hint);
-  throw InputError(std::move(d));
+  throw_input_error("generate-bad-option", std::move(message), std::move(hint));
 }
 
 // `screen generate`'s --compression, as a keyword argument.

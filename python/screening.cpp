@@ -89,11 +89,7 @@ py::dict compare(const py::sequence& rules, py::handle data, std::optional<doubl
 }
 
 [[noreturn]] void bad_tune(std::string message, std::string hint) {
-  Diagnostic d;
-  d.code = "tune-bad-option";
-  d.message = std::move(message);
-  d.hint = std::move(hint);
-  throw InputError(std::move(d));
+  throw_input_error("tune-bad-option", std::move(message), std::move(hint));
 }
 
 py::dict tune(py::handle rules, py::handle data_arg, const std::string& param, bool min_rpi,

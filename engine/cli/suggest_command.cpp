@@ -33,11 +33,7 @@ struct SuggestCliOptions : DiscoverCliOptions {
 };
 
 [[noreturn]] void bad(std::string message, std::string hint) {
-  Diagnostic d;
-  d.code = "discover-bad-option";
-  d.message = std::move(message);
-  d.hint = std::move(hint);
-  throw InputError(std::move(d));
+  throw_input_error("discover-bad-option", std::move(message), std::move(hint));
 }
 
 // The command as a user would retype it, for the written file's comments.

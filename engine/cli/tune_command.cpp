@@ -32,11 +32,7 @@ struct TuneCliOptions {
 };
 
 [[noreturn]] void bad(std::string message, std::string hint) {
-  Diagnostic d;
-  d.code = "tune-bad-option";
-  d.message = std::move(message);
-  d.hint = std::move(hint);
-  throw InputError(std::move(d));
+  throw_input_error("tune-bad-option", std::move(message), std::move(hint));
 }
 
 std::vector<double> numbers(const std::string& s, char sep, const std::string& what) {

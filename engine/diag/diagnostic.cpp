@@ -104,6 +104,14 @@ std::string render_json(const Diagnostics& ds) {
   return arr.dump(2);
 }
 
+void throw_input_error(std::string code, std::string message, std::string hint) {
+  Diagnostic d;
+  d.code = std::move(code);
+  d.message = std::move(message);
+  d.hint = std::move(hint);
+  throw InputError(std::move(d));
+}
+
 InputError::InputError(Diagnostics diagnostics, std::string source_text)
     : std::runtime_error(diagnostics.empty() ? std::string("invalid input")
                                              : diagnostics.items().front().message),

@@ -83,6 +83,10 @@ class InputError : public std::runtime_error {
   std::string source_text_;
 };
 
+// Throws an InputError of one error without a place in a file (a bad option or
+// argument): `code`, `message` and `hint` (empty: none).
+[[noreturn]] void throw_input_error(std::string code, std::string message, std::string hint = {});
+
 // Thrown when a run fails for a reason outside its input (an output that cannot be
 // written: no space, no permission): exit code 1, rendered like an InputError.
 class RunError : public std::runtime_error {

@@ -33,11 +33,7 @@ std::uint64_t splitmix64(std::uint64_t x) {
 }  // namespace
 
 [[noreturn]] void bad_input(const std::string& code, std::string message, std::string hint) {
-  Diagnostic d;
-  d.code = code;
-  d.message = std::move(message);
-  d.hint = std::move(hint);
-  throw InputError(std::move(d));
+  throw_input_error(code, std::move(message), std::move(hint));
 }
 
 std::vector<std::string> candidate_columns(const io::Dataset& data, const std::string& metric,

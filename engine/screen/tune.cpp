@@ -25,11 +25,7 @@ using grammar::ExprKind;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 [[noreturn]] void fail(std::string code, std::string message, std::string hint = {}) {
-  Diagnostic d;
-  d.code = std::move(code);
-  d.message = std::move(message);
-  d.hint = std::move(hint);
-  throw InputError(std::move(d));
+  throw_input_error(std::move(code), std::move(message), std::move(hint));
 }
 
 [[noreturn]] void impossible(const TuneGoal& goal, const std::string& why) {
