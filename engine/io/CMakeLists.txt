@@ -17,6 +17,7 @@ add_library(mountscreen_io
   parquet/thrift.cpp
   parquet/metadata.cpp
   parquet/footer.cpp
+  parquet/buffer.cpp
   parquet/codec.cpp
   parquet/column_statistics.cpp
   parquet/encoding.cpp

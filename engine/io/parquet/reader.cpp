@@ -368,16 +368,16 @@ std::vector<Leaf> leaves_of(const Footer& footer, const std::string& file) {
 
 // Scratch buffers reused from chunk to chunk and row group to row group: fresh
 // multi-megabyte buffers cost a page fault per 4 KiB on every use, which would be
-// most of the time spent reading. Pages decompress into `scratch`, which stays in
+// most of the time spent reading (and their first use is in huge pages: buffer.hpp). Pages decompress into `scratch`, which stays in
 // cache, and are copied to their rows from there: zstd reads back what it has just
 // written, and writing straight into the batch's values (out of cache on a large
 // file) makes it slower than the copy costs.
 struct Workspace {
   // Grown with an eighth of headroom: the column chunks of one file, a few percent
   // apart in size, share one allocation (a std::vector doubled, and copied, for a
-  // chunk slightly larger than the first: 2.8 MB of fresh memory per worker, not 1).
+  // chunk slightly larger than the first).
   detail::OverwrittenBuffer<std::uint8_t> chunk;
-  std::vector<std::uint8_t> scratch;
+  detail::OverwrittenBuffer<std::uint8_t> scratch;
   std::vector<std::uint32_t> levels, idx;
   Decompressor decompressor;
 };
@@ -814,13 +814,13 @@ Column ChunkDecoder::decode(Column reuse) {
     const auto usize = static_cast<std::size_t>(ph.uncompressed_page_size);
     try {
       auto decompress_to = [&](std::span<const std::uint8_t> in, std::size_t out_size) {
-        ws_.scratch.resize(out_size);
+        const std::span<std::uint8_t> out(ws_.scratch.get(out_size, out_size / 8), out_size);
         try {
-          ws_.decompressor.run(meta_.codec, in, ws_.scratch);
+          ws_.decompressor.run(meta_.codec, in, out);
         } catch (const CodecError& e) {
           page_fail("parquet-bad-compressed-data", e.what());
         }
-        return std::span<const std::uint8_t>(ws_.scratch);
+        return std::span<const std::uint8_t>(out);
       };
       if (page_type == PageType::dictionary_page) {
         if (!ph.dictionary) page_fail("parquet-corrupt-page", "a dictionary page lacks its header");

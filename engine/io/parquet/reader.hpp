@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "engine/exec/executor.hpp"
+#include "engine/io/parquet/buffer.hpp"
 #include "engine/io/table.hpp"
 
 namespace mountscreen::io::parquet {
@@ -78,34 +79,6 @@ struct ChunkInfo {
   ChunkStatistics statistics;
   std::vector<KeyValueEntry> key_value_metadata;  // the chunk's own (ColumnMetaData field 8)
 };
-
-namespace detail {
-
-// Storage for values that are all overwritten after every growth, so growing neither
-// copies nor zero-fills them (fresh memory is the dearest part of a short run on this
-// project's virtual machines: docs/benchmarks.md). Shared by the reader's buffers.
-template <class T>
-class OverwrittenBuffer {
- public:
-  OverwrittenBuffer() = default;
-  explicit OverwrittenBuffer(std::size_t n) { get(n); }
-  // Room for at least n values (n + slack when it grows); the old values are lost. On
-  // a failed allocation the buffer is as it was.
-  T* get(std::size_t n, std::size_t slack = 0) {
-    if (n > capacity_) {
-      data_ = std::make_unique_for_overwrite<T[]>(n + slack);
-      capacity_ = n + slack;
-    }
-    return data_.get();
-  }
-  [[nodiscard]] T* data() const { return data_.get(); }
-
- private:
-  std::unique_ptr<T[]> data_;
-  std::size_t capacity_ = 0;
-};
-
-}  // namespace detail
 
 // A DOUBLE column chunk as a scan reads it: `size()` values (NaN in NULL rows) and
 // their validity (empty: no NULL). Reused from chunk to chunk: its storage is only

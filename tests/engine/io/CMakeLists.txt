@@ -8,6 +8,7 @@ mountscreen_add_test(atomic_file_test SOURCES atomic_file_test.cpp LIBS ${IO_TES
 mountscreen_add_test(thrift_test SOURCES parquet/thrift_test.cpp LIBS ${IO_TEST_LIBS})
 mountscreen_add_test(metadata_test SOURCES parquet/metadata_test.cpp LIBS ${IO_TEST_LIBS})
 mountscreen_add_test(footer_test SOURCES parquet/footer_test.cpp LIBS ${IO_TEST_LIBS})
+mountscreen_add_test(buffer_test SOURCES parquet/buffer_test.cpp LIBS ${IO_TEST_LIBS})
 mountscreen_add_test(codec_test SOURCES parquet/codec_test.cpp LIBS ${IO_TEST_LIBS})
 mountscreen_add_test(encoding_test SOURCES parquet/encoding_test.cpp LIBS ${IO_TEST_LIBS})
 mountscreen_add_test(reader_test SOURCES parquet/reader_test.cpp LIBS ${IO_TEST_LIBS})
