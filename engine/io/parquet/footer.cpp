@@ -9,10 +9,9 @@ namespace {
 constexpr const char* kWhat = "file footer";  // as errors name it
 }  // namespace
 
-Footer::Footer(std::unique_ptr<const std::uint8_t[]> bytes, std::size_t size, std::string file,
-               std::uint64_t offset)
+Footer::Footer(detail::LargeBlock bytes, std::size_t size, std::string file, std::uint64_t offset)
     : bytes_(std::move(bytes)), size_(size), file_(std::move(file)), offset_(offset) {
-  CompactReader r({bytes_.get(), size_}, file_, offset_, kWhat);
+  CompactReader r({static_cast<const std::uint8_t*>(bytes_.data()), size_}, file_, offset_, kWhat);
   DeferredFileMetaData d = read_file_metadata_deferred(r);
   meta_ = std::move(d.meta);
   spans_ = std::move(d.chunks);
@@ -27,8 +26,9 @@ const ColumnChunk& Footer::chunk(std::size_t group, std::size_t chunk) const {
   if (!slot) {
     // The chunk's own bytes, labelled with their place in the file: an error names the
     // byte that a parse of the whole footer would have.
-    CompactReader r(std::span<const std::uint8_t>(bytes_.get() + span.offset, span.size), file_,
-                    offset_ + span.offset, kWhat);
+    CompactReader r(std::span<const std::uint8_t>(
+                        static_cast<const std::uint8_t*>(bytes_.data()) + span.offset, span.size),
+                    file_, offset_ + span.offset, kWhat);
     slot = std::make_unique<const ColumnChunk>(read_column_chunk(r));
   }
   return *slot;

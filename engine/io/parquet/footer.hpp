@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/io/parquet/buffer.hpp"
 #include "engine/io/parquet/metadata.hpp"
 
 namespace mountscreen::io::parquet {
@@ -27,11 +28,11 @@ class Footer {
  public:
   // Parses the `size` bytes at `bytes`, the FileMetaData struct found at byte `offset`
   // of `file` (both only label errors), and keeps them: the column chunks are parsed
-  // from them later. (Not a vector: reading the footer into one zeroed it first.)
+  // from them later. (A LargeBlock: a footer of megabytes is read into huge pages, not
+  // zeroed first as a vector would be.)
   // Throws InputError `parquet-corrupt-thrift` (or what read_file_metadata throws) if
   // the bytes are not well-formed Thrift anywhere, column chunks included.
-  Footer(std::unique_ptr<const std::uint8_t[]> bytes, std::size_t size, std::string file,
-         std::uint64_t offset);
+  Footer(detail::LargeBlock bytes, std::size_t size, std::string file, std::uint64_t offset);
   Footer(const Footer&) = delete;
   Footer& operator=(const Footer&) = delete;
 
@@ -56,7 +57,7 @@ class Footer {
   [[nodiscard]] const ColumnMetaData& column_meta(std::size_t group, std::size_t chunk) const;
 
  private:
-  std::unique_ptr<const std::uint8_t[]> bytes_;
+  detail::LargeBlock bytes_;
   std::size_t size_ = 0;
   std::string file_;
   std::uint64_t offset_ = 0;

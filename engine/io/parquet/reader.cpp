@@ -322,8 +322,8 @@ std::unique_ptr<const Footer> read_footer(const Source& src) {
          "the file is truncated or corrupt");
   }
   const std::uint64_t footer_at = size - 8 - footer_len;
-  auto footer = std::make_unique_for_overwrite<std::uint8_t[]>(footer_len);
-  src.read(footer_at, footer_len, footer.get());
+  detail::LargeBlock footer(footer_len);
+  src.read(footer_at, footer_len, static_cast<std::uint8_t*>(footer.data()));
   auto parsed = std::make_unique<const Footer>(std::move(footer), footer_len, file, footer_at);
   const FileMetaData& m = parsed->meta();
   if (m.schema.empty())
@@ -368,10 +368,10 @@ std::vector<Leaf> leaves_of(const Footer& footer, const std::string& file) {
 
 // Scratch buffers reused from chunk to chunk and row group to row group: fresh
 // multi-megabyte buffers cost a page fault per 4 KiB on every use, which would be
-// most of the time spent reading (and their first use is in huge pages: buffer.hpp). Pages decompress into `scratch`, which stays in
-// cache, and are copied to their rows from there: zstd reads back what it has just
-// written, and writing straight into the batch's values (out of cache on a large
-// file) makes it slower than the copy costs.
+// most of the time spent reading (their first use is in huge pages: buffer.hpp).
+// Pages decompress into `scratch`, which stays in cache, and are copied to their rows
+// from there: zstd reads back what it has just written, and writing straight into the
+// batch's values (out of cache on a large file) makes it slower than the copy costs.
 struct Workspace {
   // Grown with an eighth of headroom: the column chunks of one file, a few percent
   // apart in size, share one allocation (a std::vector doubled, and copied, for a
@@ -887,7 +887,9 @@ struct ParquetReader::Impl {
   std::vector<GroupRef> groups;
   // [group][column], each made on first use (chunk()): a scan asks for a few columns
   // of files that have hundreds.
-  mutable std::vector<std::vector<std::optional<ChunkInfo>>> chunks;
+  // (Pointers: a footer of 163 row groups x 219 columns would otherwise hold 7 MB of
+  // empty entries, all touched at open.)
+  mutable std::vector<std::vector<std::unique_ptr<const ChunkInfo>>> chunks;
   mutable std::mutex chunks_mutex;
   std::int64_t num_rows = 0;
   mutable std::vector<Workspace> workspaces;  // one per decoding thread
@@ -1015,13 +1017,13 @@ std::int64_t ParquetReader::row_group_rows(std::size_t g) const {
   return impl_->parts[r.part].footer->meta().row_groups[r.group].num_rows;
 }
 const ChunkInfo& ParquetReader::chunk(std::size_t g, std::size_t c) const {
-  std::optional<ChunkInfo>& info = impl_->chunks.at(g).at(c);
+  std::unique_ptr<const ChunkInfo>& info = impl_->chunks.at(g).at(c);
   const std::lock_guard lock(impl_->chunks_mutex);
   if (!info) {
     const GroupRef& ref = impl_->groups[g];
     const Leaf& leaf = impl_->leaves[c];
-    info = chunk_info(impl_->parts[ref.part].footer->column_meta(ref.group, leaf.chunk_index),
-                      leaf.descriptor);
+    info = std::make_unique<const ChunkInfo>(chunk_info(
+        impl_->parts[ref.part].footer->column_meta(ref.group, leaf.chunk_index), leaf.descriptor));
   }
   return *info;
 }

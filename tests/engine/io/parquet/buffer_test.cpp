@@ -91,9 +91,7 @@ TEST(LargeBlock, MovesHandTheMemoryOver) {
   EXPECT_EQ(c.size(), kHugePage);
 }
 
-TEST(LargeBlock, AnAbsurdSizeIsBadAlloc) {
-  EXPECT_THROW(LargeBlock(SIZE_MAX - 1), std::bad_alloc);
-}
+TEST(LargeBlock, AnAbsurdSizeIsBadAlloc) { EXPECT_THROW(LargeBlock(SIZE_MAX - 1), std::bad_alloc); }
 
 #ifdef BUFFER_TEST_ASAN
 TEST(LargeBlock, UnderAddressSanitizerTheBytesPastTheBlockArePoisoned) {

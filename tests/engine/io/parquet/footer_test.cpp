@@ -74,8 +74,8 @@ std::string encode(const FileMetaData& m) {
 }
 
 Footer make(const std::string& bytes) {
-  auto copy = std::make_unique<std::uint8_t[]>(bytes.size());
-  std::memcpy(copy.get(), bytes.data(), bytes.size());
+  detail::LargeBlock copy(bytes.size());
+  std::memcpy(copy.data(), bytes.data(), bytes.size());
   return Footer(std::move(copy), bytes.size(), "f.parquet", kAt);
 }
 
