@@ -7,8 +7,9 @@
 # faster). Ours is timed twice: the whole process, and in process (bench/screen_server:
 # the same screen as a call in a process started once, as DuckDB's instance is). Then
 # the evaluator alone (evaluator_bench, in-memory columns).
-#   bench/screen_vs_duckdb.sh [ROWS] [narrow]     (default 1000000; `narrow`: the file
-#   holds only the 4 columns of the rule and id, for 20,000,000 rows and more)
+#   bench/screen_vs_duckdb.sh [ROWS] [narrow]     (default 1000000; the file has 219
+#   columns at any ROWS: 20000000 makes a 32.8 GB file, about 5 minutes; `narrow`: the
+#   file holds only the rule's 3 columns and id, 473 MB at 20,000,000 rows)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rows="${1:-1000000}"
