@@ -412,12 +412,12 @@ RankResult rank(const io::Dataset& data, const RankRequest& request) {
   read_columns(data, {request.target.metric}, metric);
   const RankContext ctx(metric[0], request.rows, request.target.n, request.target.limit);
 
-  struct Slot {
+  struct Ranked {  // one candidate column's outcome
     RankEntry entry;
     std::string skipped;
     std::exception_ptr error;
   };
-  std::vector<Slot> slots(names.size());
+  std::vector<Ranked> ranked(names.size());
   const std::vector<std::size_t> index = data.resolve(names);
   // Each thread reads a column and ranks it, then takes the next: reading and ranking
   // overlap, and memory holds one column per thread. Columns are taken in increasing
@@ -436,7 +436,7 @@ RankResult rank(const io::Dataset& data, const RankRequest& request) {
     io::BatchView view;
     std::vector<double> column;
     for (std::size_t k = next++; k < names.size() && !stop; k = next++) {
-      Slot& s = slots[k];
+      Ranked& s = ranked[k];
       try {
         read_whole_column(data, index[k], worker, view, column);
         // The file's statistics bound the values (a hint that shapes the keys).
@@ -448,13 +448,13 @@ RankResult rank(const io::Dataset& data, const RankRequest& request) {
       }
     }
   });
-  for (const Slot& s : slots)
+  for (const Ranked& s : ranked)
     if (s.error) std::rethrow_exception(s.error);
   // Twins: a column equal row for row to an earlier one is listed under it. Candidates
   // share their figures; both are read again to compare them.
-  std::vector<std::size_t> kept;  // slot indices of r.columns' entries
-  for (std::size_t i = 0; i < slots.size(); ++i) {
-    Slot& s = slots[i];
+  std::vector<std::size_t> kept;  // indices in `ranked` of r.columns' entries
+  for (std::size_t i = 0; i < ranked.size(); ++i) {
+    Ranked& s = ranked[i];
     if (!s.skipped.empty()) {
       r.skipped.push_back({names[i], s.skipped});
       continue;

@@ -37,8 +37,8 @@ std::string parameters_json(const sampling::Design& design) {
   return arr.dump();
 }
 
-// One encoded chunk in flight between a worker and the writer.
-struct Slot {
+// One encoded chunk in flight between a worker and the writer: an entry of the ring.
+struct InFlight {
   io::parquet::EncodedBatch batch;
   std::array<std::uint64_t, kStatusCount> by_status{};
   bool ready = false;
@@ -172,18 +172,18 @@ Summary generate(const Setup& setup, const SamplingSpec& spec, const std::string
   exec::Executor& executor = options.executor != nullptr ? *options.executor : one_thread;
   const auto tasks = static_cast<std::size_t>(
       std::clamp<std::uint64_t>(static_cast<std::uint64_t>(executor.threads()), 1, n_chunks));
-  const std::uint64_t slots = tasks * 2;
+  const std::uint64_t ring_size = tasks * 2;
 
-  // Every task analyses chunks in claim order and encodes each into its ring slot; the
+  // Every task analyses chunks in claim order and encodes each into its ring entry; the
   // task that makes the oldest unwritten chunk ready writes it and every ready one
   // after it, in order. No task is the writer, so the run needs no particular number
-  // of threads to make progress: a task waiting for a slot waits for chunks that
+  // of threads to make progress: a task waiting for an entry waits for chunks that
   // running tasks hold.
   std::mutex mu;  // the ring's state below
   std::condition_variable cv_space;
-  // Slot c % slots belongs to the task of chunk c from when c < chunks_written + slots
+  // Entry c % ring_size belongs to the task of chunk c from when c < chunks_written + ring_size
   // until it is ready, then to the writing task until chunks_written passes c.
-  std::vector<Slot> ring(slots);
+  std::vector<InFlight> ring(ring_size);
   std::uint64_t next_chunk = 0;      // next chunk a task claims
   std::uint64_t chunks_written = 0;  // chunks written to the file
   bool abort = false;
@@ -198,20 +198,20 @@ Summary generate(const Setup& setup, const SamplingSpec& spec, const std::string
   // With write_mu held: writes the ready chunks from the oldest unwritten one on.
   const auto write_ready = [&] {
     for (;;) {
-      Slot* slot = nullptr;
+      InFlight* entry = nullptr;
       {
         const std::lock_guard lock(mu);
-        Slot& head = ring[chunks_written % slots];
+        InFlight& head = ring[chunks_written % ring_size];
         if (abort || chunks_written == n_chunks || !head.ready) return;
-        slot = &head;
+        entry = &head;
       }
-      const std::size_t rows = slot->batch.num_rows;
-      writer.append_and_recycle(slot->batch);  // no copy; the slot gets spare buffers
+      const std::size_t rows = entry->batch.num_rows;
+      writer.append_and_recycle(entry->batch);  // no copy; the entry gets spare buffers
       summary.rows += rows;
-      for (int s = 0; s < kStatusCount; ++s) summary.rows_by_status[s] += slot->by_status[s];
+      for (int s = 0; s < kStatusCount; ++s) summary.rows_by_status[s] += entry->by_status[s];
       {
         const std::lock_guard lock(mu);
-        slot->ready = false;
+        entry->ready = false;
         ++chunks_written;
       }
       cv_space.notify_all();
@@ -259,18 +259,18 @@ Summary generate(const Setup& setup, const SamplingSpec& spec, const std::string
           status.push_back(to_string(a.status));
           ++by_status[static_cast<int>(a.status)];
         }
-        Slot& slot = ring[c % slots];
+        InFlight& entry = ring[c % ring_size];
         {
           std::unique_lock lock(mu);
-          cv_space.wait(lock, [&] { return abort || c < chunks_written + slots; });
+          cv_space.wait(lock, [&] { return abort || c < chunks_written + ring_size; });
           if (abort) return;
         }
-        // The slot is this task's until it is marked ready (see `ring`).
-        encoder.encode(table, slot.batch);
-        slot.by_status = by_status;
+        // The entry is this task's until it is marked ready (see `ring`).
+        encoder.encode(table, entry.batch);
+        entry.by_status = by_status;
         {
           const std::lock_guard lock(mu);
-          slot.ready = true;
+          entry.ready = true;
         }
         const std::lock_guard writing(write_mu);
         write_ready();

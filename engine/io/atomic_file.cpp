@@ -21,15 +21,15 @@ namespace mountscreen::io {
 
 namespace {
 
-// The temporaries alive now, for a signal handler: fixed slots of pointers to
-// strings owned by their AtomicFile (a slot is cleared before its string dies).
-// Beyond kSlots files open at once a temporary is still removed by its destructor,
+// The temporaries alive now, for a signal handler: a fixed table of pointers to
+// strings owned by their AtomicFile (an entry is cleared before its string dies).
+// Beyond kTemporaries files open at once a temporary is still removed by its destructor,
 // only not by a signal.
-constexpr int kSlots = 64;
-std::array<std::atomic<const char*>, kSlots> g_temporaries{};
+constexpr int kTemporaries = 64;
+std::array<std::atomic<const char*>, kTemporaries> g_temporaries{};
 
 int register_temporary(const char* tmp) {
-  for (int i = 0; i < kSlots; ++i) {
+  for (int i = 0; i < kTemporaries; ++i) {
     const char* expected = nullptr;
     if (g_temporaries[static_cast<std::size_t>(i)].compare_exchange_strong(expected, tmp)) return i;
   }
@@ -93,7 +93,7 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)) {
   if (fd_ < 0)
     write_failed(path_, fmt::format("cannot create a file beside it: {}", std::strerror(errno)));
   tmp_ = std::move(templ);
-  slot_ = register_temporary(tmp_.c_str());
+  registered_ = register_temporary(tmp_.c_str());
   ::fchmod(fd_, 0644);
 }
 
@@ -102,9 +102,9 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::discard() noexcept {
-  if (slot_ >= 0) {
-    g_temporaries[static_cast<std::size_t>(slot_)].store(nullptr);
-    slot_ = -1;
+  if (registered_ >= 0) {
+    g_temporaries[static_cast<std::size_t>(registered_)].store(nullptr);
+    registered_ = -1;
   }
   if (fd_ >= 0) {
     ::close(fd_);
@@ -161,8 +161,8 @@ void write_file_atomically(const std::string& path, std::string_view contents) {
 }
 
 void remove_temporaries_on_signal() noexcept {
-  for (auto& slot : g_temporaries) {
-    if (const char* tmp = slot.load()) ::unlink(tmp);
+  for (auto& entry : g_temporaries) {
+    if (const char* tmp = entry.load()) ::unlink(tmp);
   }
 }
 

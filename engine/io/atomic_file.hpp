@@ -51,7 +51,7 @@ class AtomicFile {
  private:
   std::string path_, tmp_;
   int fd_ = -1;
-  int slot_ = -1;  // in the registry remove_temporaries_on_signal() reads
+  int registered_ = -1;  // its index in the table remove_temporaries_on_signal() reads
   bool committed_ = false;
   std::vector<std::string> stale_;
 };

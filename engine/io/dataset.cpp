@@ -174,7 +174,7 @@ void point_at(BatchView& view, std::size_t k, const Column* c) {
     view.values[k] = d->data();
     return;
   }
-  // Converted (or, for DOUBLE with NULLs, copied), NaN in every NULL slot whatever the
+  // Converted (or, for DOUBLE with NULLs, copied), NaN in every NULL row whatever the
   // source stored there.
   std::vector<double>& out = view.converted[k];
   out.resize(rows);

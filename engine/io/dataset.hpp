@@ -35,7 +35,7 @@ struct DoubleBatch {
 };
 
 // One batch as column pointers, for the streaming evaluation: `values[k]` holds `rows`
-// doubles of the k-th requested column (NULL slots are NaN), `validity[k]` its mask
+// doubles of the k-th requested column (NULL rows are NaN), `validity[k]` its mask
 // (1 = present) or nullptr when every value is present. The pointers are valid until
 // the view is read into again; its storage is reused from call to call, so a scan
 // allocates (and page-faults) only for its first batches.

@@ -5,7 +5,7 @@
 // (name, value type, nullability, and the Parquet annotations it came with, so that
 // `screen convert` keeps them) and one typed value vector:
 //
-//   value type  storage               NULL slot holds
+//   value type  storage               a NULL row holds
 //   boolean     std::vector<uint8_t>  0          (0 = false, 1 = true)
 //   int32       std::vector<int32_t>  0
 //   int64       std::vector<int64_t>  0

@@ -21,17 +21,17 @@ Footer::Footer(detail::LargeBlock bytes, std::size_t size, std::string file, std
 
 const ColumnChunk& Footer::chunk(std::size_t group, std::size_t chunk) const {
   const ChunkSpan& span = spans_.at(group).at(chunk);
-  std::unique_ptr<const ColumnChunk>& slot = parsed_[group][chunk];
+  std::unique_ptr<const ColumnChunk>& parsed = parsed_[group][chunk];
   const std::lock_guard lock(parsed_mutex_);
-  if (!slot) {
+  if (!parsed) {
     // The chunk's own bytes, labelled with their place in the file: an error names the
     // byte that a parse of the whole footer would have.
     CompactReader r(std::span<const std::uint8_t>(
                         static_cast<const std::uint8_t*>(bytes_.data()) + span.offset, span.size),
                     file_, offset_ + span.offset, kWhat);
-    slot = std::make_unique<const ColumnChunk>(read_column_chunk(r));
+    parsed = std::make_unique<const ColumnChunk>(read_column_chunk(r));
   }
-  return *slot;
+  return *parsed;
 }
 
 const ColumnMetaData& Footer::column_meta(std::size_t group, std::size_t chunk) const {

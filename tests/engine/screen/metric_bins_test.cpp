@@ -108,7 +108,7 @@ TEST(BinScale, KeysOfABinAreExactlyTheKeysThatBinHolds) {
 
 TEST(GatherRows, KeepsTheValidRowsOfTheReachedBinsAndNothingElse) {
   const BinScale s = BinScale::covering(0.0, 100.0);
-  // Bins reached by [2, 3] and by the single key of 50; the invalid rows' slot never.
+  // Bins reached by [2, 3] and by the single key of 50; the invalid rows' cell never.
   const std::vector<std::uint8_t> reached =
       bins_reached(s, {{order_key(2.0), order_key(3.0)}, {order_key(50.0), order_key(50.0)}});
   ASSERT_EQ(reached.size(), kMetricBins + 1);

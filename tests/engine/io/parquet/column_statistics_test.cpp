@@ -49,7 +49,7 @@ TEST(ColumnStatistics, AnyNanLeavesOutMinAndMax) {
     EXPECT_FALSE(s.max_value.has_value());
     EXPECT_EQ(s.null_count, with_nulls ? 1 : 0);
   }
-  // A NaN in a NULL slot is no value: min/max stay.
+  // A NaN in a NULL row is no value: min/max stay.
   const Statistics n = ColumnStatistics::of(doubles({1.0, nan}, {1, 0}), 2).footer();
   EXPECT_EQ(decode<double>(n.min_value), 1.0);
   EXPECT_EQ(n.null_count, 1);
