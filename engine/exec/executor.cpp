@@ -58,9 +58,10 @@ struct OwnGroup {
   std::string dir;  // mount, or below it
 };
 
-std::optional<OwnGroup> own_group(const std::string& controller) {
+std::optional<OwnGroup> own_group(const std::string& controller, const std::string& proc_cgroup,
+                                  const std::string& mountinfo) {
   std::optional<std::string> path;
-  std::ifstream groups("/proc/self/cgroup");
+  std::ifstream groups(proc_cgroup);
   for (std::string line; std::getline(groups, line);) {
     const auto a = line.find(':');
     const auto b = a == std::string::npos ? a : line.find(':', a + 1);
@@ -72,7 +73,7 @@ std::optional<OwnGroup> own_group(const std::string& controller) {
     }
   }
   if (!path) return std::nullopt;
-  std::ifstream mounts("/proc/self/mountinfo");
+  std::ifstream mounts(mountinfo);
   for (std::string line; std::getline(mounts, line);) {
     const auto dash = line.find(" - ");
     if (dash == std::string::npos) continue;
@@ -119,8 +120,8 @@ int cpus_of(double quota, double period) {
 }
 
 // cgroup v2: `QUOTA PERIOD` in cpu.max ("max": no limit).
-std::optional<int> cgroup_v2_cpus() {
-  const auto g = own_group("");
+std::optional<int> cgroup_v2_cpus(const std::string& proc_cgroup, const std::string& mountinfo) {
+  const auto g = own_group("", proc_cgroup, mountinfo);
   if (!g) return std::nullopt;
   return tightest(*g, [](const std::string& dir) -> std::optional<int> {
     std::ifstream f(dir + "/cpu.max");
@@ -133,8 +134,8 @@ std::optional<int> cgroup_v2_cpus() {
 }
 
 // cgroup v1: cpu.cfs_quota_us (-1: no limit) over cpu.cfs_period_us.
-std::optional<int> cgroup_v1_cpus() {
-  const auto g = own_group("cpu");
+std::optional<int> cgroup_v1_cpus(const std::string& proc_cgroup, const std::string& mountinfo) {
+  const auto g = own_group("cpu", proc_cgroup, mountinfo);
   if (!g) return std::nullopt;
   return tightest(*g, [](const std::string& dir) -> std::optional<int> {
     std::ifstream q(dir + "/cpu.cfs_quota_us");
@@ -147,14 +148,21 @@ std::optional<int> cgroup_v1_cpus() {
 
 }  // namespace
 
+std::optional<int> cgroup_cpu_quota(const std::string& proc_cgroup, const std::string& mountinfo) {
+  const std::optional<int> v2 = cgroup_v2_cpus(proc_cgroup, mountinfo);
+  const std::optional<int> v1 = cgroup_v1_cpus(proc_cgroup, mountinfo);
+  if (v2 && v1) return std::min(*v2, *v1);
+  return v2 ? v2 : v1;
+}
+
 int available_cpus() {
   int cpus = 0;
   cpu_set_t mask;
   CPU_ZERO(&mask);
   if (::sched_getaffinity(0, sizeof mask, &mask) == 0) cpus = CPU_COUNT(&mask);
   if (cpus <= 0) cpus = static_cast<int>(std::thread::hardware_concurrency());
-  if (const auto q = cgroup_v2_cpus()) cpus = std::min(cpus, *q);
-  if (const auto q = cgroup_v1_cpus()) cpus = std::min(cpus, *q);
+  if (const auto q = cgroup_cpu_quota("/proc/self/cgroup", "/proc/self/mountinfo"))
+    cpus = std::min(cpus, *q);
   return std::max(cpus, 1);
 }
 

@@ -24,6 +24,8 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <optional>
+#include <string>
 
 namespace mountscreen::exec {
 
@@ -33,6 +35,13 @@ namespace mountscreen::exec {
 // cpu.cfs_period_us, rounded up; found through /proc/self/cgroup and
 // /proc/self/mountinfo). At least 1.
 int available_cpus();
+
+// The tightest CPU quota, in whole CPUs rounded up, on the group that `proc_cgroup` (a
+// file in the format of /proc/self/cgroup) names and on every group above it, in the
+// cgroup v2 and v1 hierarchies that `mountinfo` (the format of /proc/self/mountinfo)
+// shows mounted; nullopt when no quota applies. available_cpus() reads the process's
+// own two files.
+std::optional<int> cgroup_cpu_quota(const std::string& proc_cgroup, const std::string& mountinfo);
 
 class Executor {
  public:

@@ -1,7 +1,7 @@
 add_library(mountscreen_test_support INTERFACE)
 target_include_directories(mountscreen_test_support INTERFACE ${PROJECT_SOURCE_DIR})
 
-mountscreen_add_test(executor_test SOURCES exec/executor_test.cpp LIBS mountscreen_exec)
+mountscreen_add_test(executor_test SOURCES exec/executor_test.cpp LIBS mountscreen_exec mountscreen_test_support)
 
 mountscreen_add_test(reducer_test SOURCES dist/reducer_test.cpp LIBS mountscreen_dist)
 mountscreen_add_test(launch_env_test SOURCES dist/launch_env_test.cpp LIBS mountscreen_dist)

@@ -18,6 +18,8 @@
 #include <thread>
 #include <vector>
 
+#include "tests/support/files.hpp"
+
 namespace mountscreen::exec {
 namespace {
 
@@ -260,6 +262,112 @@ TEST(Executor, SizedDownToTheCgroupQuota) {
     ASSERT_TRUE(g.quota_cpus(1.5));
     EXPECT_EQ(available_cpus(), std::min(mask, 2));
   }
+}
+
+
+// cgroup_cpu_quota on hierarchies made in a temporary directory: the two files in the
+// kernel's formats (proc(5): /proc/PID/cgroup "ID:CONTROLLERS:PATH", /proc/PID/mountinfo
+// "ID PARENT MAJ:MIN ROOT POINT OPTIONS ... - TYPE SOURCE SUPER_OPTIONS") and the
+// quota files under the mount points, as a v2 (Debian 12's default), v1 or hybrid
+// machine has them.
+class CgroupTree {
+ public:
+  // A line of mountinfo for a hierarchy of `type` (cgroup2, or cgroup with `options`)
+  // whose `root` is mounted at dir/`point`.
+  void mount(const std::string& point, const std::string& type, const std::string& options = "",
+             const std::string& root = "/") {
+    std::string at = (dir_.path() / point).string();
+    std::string escaped;  // the kernel writes a space as \040
+    for (const char c : at) escaped += c == ' ' ? std::string("\\040") : std::string(1, c);
+    const std::string id = std::to_string(30 + mounts_++);
+    mountinfo_ += id + " 25 0:" + id + " " +
+                  root + " " + escaped + " rw,nosuid,nodev,noexec,relatime shared:9 - " + type +
+                  " " + type + " rw" + (options.empty() ? "" : "," + options) + "\n";
+  }
+  void file(const std::string& path, const std::string& text) {
+    const std::filesystem::path f = dir_.path() / path;
+    std::filesystem::create_directories(f.parent_path());
+    std::ofstream(f) << text;
+  }
+  std::optional<int> quota(const std::string& proc_cgroup) {
+    fixtures::write_text(dir_.path().string(), "cgroup", proc_cgroup);
+    fixtures::write_text(dir_.path().string(), "mountinfo",
+                         "21 27 0:20 / /proc rw,relatime - proc proc rw\n" + mountinfo_);
+    return cgroup_cpu_quota(dir_.file("cgroup"), dir_.file("mountinfo"));
+  }
+
+ private:
+  fixtures::TempDir dir_{"cgroup"};
+  std::string mountinfo_;
+  int mounts_ = 0;
+};
+
+TEST(CgroupQuota, V2OwnGroupRoundedUp) {
+  CgroupTree t;
+  t.mount("fs", "cgroup2");
+  t.file("fs/user.slice/job/cpu.max", "150000 100000\n");
+  EXPECT_EQ(t.quota("0::/user.slice/job\n"), 2);  // 1.5 CPUs
+}
+
+TEST(CgroupQuota, V2TightestOfTheGroupAndThoseAboveIt) {
+  CgroupTree t;
+  t.mount("fs", "cgroup2");
+  t.file("fs/user.slice/cpu.max", "100000 100000\n");
+  t.file("fs/user.slice/job/cpu.max", "300000 100000\n");
+  t.file("fs/cpu.max", "max 100000\n");
+  EXPECT_EQ(t.quota("0::/user.slice/job\n"), 1);
+}
+
+TEST(CgroupQuota, V2WithoutAQuotaIsNone) {
+  CgroupTree t;
+  t.mount("fs", "cgroup2");
+  t.file("fs/user.slice/job/cpu.max", "max 100000\n");
+  EXPECT_EQ(t.quota("0::/user.slice/job\n"), std::nullopt);
+  EXPECT_EQ(t.quota("0::/elsewhere\n"), std::nullopt);  // no cpu.max file at all
+}
+
+// A container sees its own group mounted as the hierarchy's root (mountinfo ROOT is
+// the group's path): the quota files are under the mount point directly.
+TEST(CgroupQuota, V2ContainerMountedAtItsOwnGroup) {
+  CgroupTree t;
+  t.mount("fs", "cgroup2", "", "/kubepods/pod1");
+  t.file("fs/cpu.max", "200000 100000\n");
+  t.file("fs/ctr/cpu.max", "50000 100000\n");
+  EXPECT_EQ(t.quota("0::/kubepods/pod1\n"), 2);
+  EXPECT_EQ(t.quota("0::/kubepods/pod1/ctr\n"), 1);
+}
+
+TEST(CgroupQuota, MountPointWithASpace) {
+  CgroupTree t;
+  t.mount("a dir", "cgroup2");
+  t.file("a dir/j/cpu.max", "400000 100000\n");
+  EXPECT_EQ(t.quota("0::/j\n"), 4);
+}
+
+TEST(CgroupQuota, V1CpuControllerAmongOthers) {
+  CgroupTree t;
+  t.mount("cpu,cpuacct", "cgroup", "cpu,cpuacct");
+  t.mount("memory", "cgroup", "memory");
+  t.file("cpu,cpuacct/batch/j1/cpu.cfs_quota_us", "50000\n");
+  t.file("cpu,cpuacct/batch/j1/cpu.cfs_period_us", "100000\n");
+  t.file("cpu,cpuacct/batch/cpu.cfs_quota_us", "-1\n");
+  t.file("cpu,cpuacct/batch/cpu.cfs_period_us", "100000\n");
+  EXPECT_EQ(t.quota("5:memory:/batch/j1\n4:cpu,cpuacct:/batch/j1\n0::/batch/j1\n"), 1);
+}
+
+// A hybrid machine has both; each hierarchy's quota applies, the tighter wins.
+TEST(CgroupQuota, HybridTakesTheTighterOfBoth) {
+  CgroupTree t;
+  t.mount("unified", "cgroup2");
+  t.mount("cpu", "cgroup", "cpu");
+  t.file("unified/g/cpu.max", "300000 100000\n");
+  t.file("cpu/g/cpu.cfs_quota_us", "200000\n");
+  t.file("cpu/g/cpu.cfs_period_us", "100000\n");
+  EXPECT_EQ(t.quota("3:cpu:/g\n0::/g\n"), 2);
+}
+
+TEST(CgroupQuota, UnreadableFilesAreNoQuota) {
+  EXPECT_EQ(cgroup_cpu_quota("/nonexistent/cgroup", "/nonexistent/mountinfo"), std::nullopt);
 }
 
 }  // namespace
