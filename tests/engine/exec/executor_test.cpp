@@ -264,7 +264,6 @@ TEST(Executor, SizedDownToTheCgroupQuota) {
   }
 }
 
-
 // cgroup_cpu_quota on hierarchies made in a temporary directory: the two files in the
 // kernel's formats (proc(5): /proc/PID/cgroup "ID:CONTROLLERS:PATH", /proc/PID/mountinfo
 // "ID PARENT MAJ:MIN ROOT POINT OPTIONS ... - TYPE SOURCE SUPER_OPTIONS") and the
@@ -280,14 +279,19 @@ class CgroupTree {
     std::string escaped;  // the kernel writes a space as \040
     for (const char c : at) escaped += c == ' ' ? std::string("\\040") : std::string(1, c);
     const std::string id = std::to_string(30 + mounts_++);
-    mountinfo_ += id + " 25 0:" + id + " " +
-                  root + " " + escaped + " rw,nosuid,nodev,noexec,relatime shared:9 - " + type +
-                  " " + type + " rw" + (options.empty() ? "" : "," + options) + "\n";
+    mountinfo_ += id + " 25 0:" + id + " " + root + " " + escaped +
+                  " rw,nosuid,nodev,noexec,relatime shared:9 - " + type + " " + type + " rw" +
+                  (options.empty() ? "" : "," + options) + "\n";
   }
   void file(const std::string& path, const std::string& text) {
     const std::filesystem::path f = dir_.path() / path;
     std::filesystem::create_directories(f.parent_path());
     std::ofstream(f) << text;
+  }
+  // A v1 group's cpu.cfs_quota_us and cpu.cfs_period_us, in µs.
+  void v1_quota(const std::string& group, const std::string& quota, const std::string& period) {
+    file(group + "/cpu.cfs_quota_us", quota + "\n");
+    file(group + "/cpu.cfs_period_us", period + "\n");
   }
   std::optional<int> quota(const std::string& proc_cgroup) {
     fixtures::write_text(dir_.path().string(), "cgroup", proc_cgroup);
@@ -348,10 +352,8 @@ TEST(CgroupQuota, V1CpuControllerAmongOthers) {
   CgroupTree t;
   t.mount("cpu,cpuacct", "cgroup", "cpu,cpuacct");
   t.mount("memory", "cgroup", "memory");
-  t.file("cpu,cpuacct/batch/j1/cpu.cfs_quota_us", "50000\n");
-  t.file("cpu,cpuacct/batch/j1/cpu.cfs_period_us", "100000\n");
-  t.file("cpu,cpuacct/batch/cpu.cfs_quota_us", "-1\n");
-  t.file("cpu,cpuacct/batch/cpu.cfs_period_us", "100000\n");
+  t.v1_quota("cpu,cpuacct/batch/j1", "50000", "100000");
+  t.v1_quota("cpu,cpuacct/batch", "-1", "100000");
   EXPECT_EQ(t.quota("5:memory:/batch/j1\n4:cpu,cpuacct:/batch/j1\n0::/batch/j1\n"), 1);
 }
 
@@ -361,8 +363,7 @@ TEST(CgroupQuota, HybridTakesTheTighterOfBoth) {
   t.mount("unified", "cgroup2");
   t.mount("cpu", "cgroup", "cpu");
   t.file("unified/g/cpu.max", "300000 100000\n");
-  t.file("cpu/g/cpu.cfs_quota_us", "200000\n");
-  t.file("cpu/g/cpu.cfs_period_us", "100000\n");
+  t.v1_quota("cpu/g", "200000", "100000");
   EXPECT_EQ(t.quota("3:cpu:/g\n0::/g\n"), 2);
 }
 
