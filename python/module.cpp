@@ -20,6 +20,7 @@
 #include "python/arguments.hpp"
 #include "python/arrays.hpp"
 #include "python/errors.hpp"
+#include "python/interrupt.hpp"
 #include "python/screening.hpp"
 #include "python/temporary_directory.hpp"
 
@@ -91,12 +92,11 @@ py::object generate_dataset(py::handle setup_arg, std::optional<std::uint64_t> n
   std::optional<Setup> setup;
   generate::Summary summary;
   std::optional<io::Table> table;
-  {
-    py::gil_scoped_release release;
+  exec::Executor executor(thread_count(threads));
+  run_interruptible(executor, [&] {
     setup.emplace(load_setup(source));
     const SamplingSpec spec =
         generate::with_overrides(setup->sampling, {n, seed, method.value_or(std::string())});
-    exec::Executor executor(thread_count(threads));
     generate::Options g;
     g.end = spec.n;
     g.executor = &executor;
@@ -121,7 +121,7 @@ py::object generate_dataset(py::handle setup_arg, std::optional<std::uint64_t> n
       const auto reader = io::parquet::ParquetReader::open(dataset, ro);
       table.emplace(read_all(reader, io::pick_columns({}, reader.schema(), dataset, "columns")));
     }
-  }
+  });
   warn(setup->warnings, setup->source_text);
   if (table) return table_to_python(std::move(*table));
   py::dict status;

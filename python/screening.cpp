@@ -22,6 +22,7 @@
 #include "python/arguments.hpp"
 #include "python/arrays.hpp"
 #include "python/errors.hpp"
+#include "python/interrupt.hpp"
 #include "python/temporary_directory.hpp"
 
 namespace mountscreen::python {
@@ -54,15 +55,14 @@ py::dict run_screening(std::vector<screen::RuleSource> rules, py::handle data_ar
   Diagnostics warnings;
   std::string json;
   std::optional<io::Table> rows;
-  {
-    py::gil_scoped_release release;
-    exec::Executor executor(threads.value_or(0));
+  exec::Executor executor(threads.value_or(0));
+  run_interruptible(executor, [&] {
     request.executor = &executor;
     const io::Dataset data = data_source.open(&executor, &warnings);
     const screen::Result result = screen::run(request, data);
     json = report::render_json(result.run.report);
     if (explain) rows.emplace(report::explain_table(result.set_pointers(), result.run, data));
-  }
+  });
   warn(warnings);
   py::dict out = parse_json(json);
   if (rows) out["rows"] = table_to_python(std::move(*rows));
@@ -142,13 +142,12 @@ py::dict tune(py::handle rules, py::handle data_arg, const std::string& param, b
   const DataArgument data_source = data_argument(data_arg);
   Diagnostics warnings;
   std::string json;
-  {
-    py::gil_scoped_release release;
-    exec::Executor executor(threads.value_or(0));
+  exec::Executor executor(threads.value_or(0));
+  run_interruptible(executor, [&] {
     spec.executor = &executor;
     const io::Dataset data = data_source.open(&executor, &warnings);
     json = report::render_json(screen::tune(spec, data));
-  }
+  });
   warn(warnings);
   return parse_json(json);
 }
@@ -197,16 +196,15 @@ py::dict run_discovery(py::handle data_arg, const DiscoverArguments& a, std::opt
                        Request request, Search&& search) {
   const DataArgument data_source = data_argument(data_arg);
   std::string json;
-  {
-    py::gil_scoped_release release;
-    exec::Executor executor(threads.value_or(0));
+  exec::Executor executor(threads.value_or(0));
+  run_interruptible(executor, [&] {
     const io::Dataset data = data_source.open(&executor, nullptr);
     request.target = discover::resolve_target(data, a.inclusion, a.limit, a.metric);
     request.params = a.params;
     request.objective = a.objective;
     request.executor = &executor;
     json = search(data, request);
-  }
+  });
   return parse_json(json);
 }
 

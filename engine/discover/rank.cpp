@@ -438,6 +438,7 @@ RankResult rank(const io::Dataset& data, const RankRequest& request) {
     for (std::size_t k = next++; k < names.size() && !stop; k = next++) {
       Ranked& s = ranked[k];
       try {
+        if (request.executor != nullptr) request.executor->throw_if_stopped();
         read_whole_column(data, index[k], worker, view, column);
         // The file's statistics bound the values (a hint that shapes the keys).
         s.entry = rank_column(names[k], column, ctx, request.objective, &s.skipped, w,

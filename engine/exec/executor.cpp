@@ -178,6 +178,8 @@ struct Executor::Pool {
   std::size_t failed_index = std::numeric_limits<std::size_t>::max();
   std::exception_ptr failure;
 
+  const std::atomic<bool>* stop = nullptr;  // the executor's
+
   // With `lock` held: starts indices until none is left, then returns (still locked).
   void run_indices(std::unique_lock<std::mutex>& lock);
   void thread_main();
@@ -192,6 +194,10 @@ void Executor::Pool::run_indices(std::unique_lock<std::mutex>& lock) {
   const void* const outer = t_running_in;
   t_running_in = this;
   while (fn != nullptr && next < stop_at) {
+    if (stop->load(std::memory_order_relaxed)) {
+      stop_at = next;  // start nothing more
+      break;
+    }
     const std::size_t i = next++;
     ++running;
     const auto* task = fn;
@@ -238,8 +244,12 @@ Executor::~Executor() {
 
 void Executor::parallel_for(std::size_t n, const std::function<void(std::size_t)>& fn) {
   if (n == 0) return;
+  throw_if_stopped();
   if (threads_ == 1 || n == 1 || t_running_in == pool_.get()) {
-    for (std::size_t i = 0; i < n; ++i) fn(i);  // the first exception ends the loop
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i > 0) throw_if_stopped();
+      fn(i);  // the first exception ends the loop
+    }
     return;
   }
   Pool& p = *pool_;
@@ -248,6 +258,7 @@ void Executor::parallel_for(std::size_t n, const std::function<void(std::size_t)
   const std::size_t helpers = std::min<std::size_t>(static_cast<std::size_t>(threads_) - 1, n - 1);
   while (p.threads.size() < helpers) p.threads.emplace_back([&p] { p.thread_main(); });
   p.fn = &fn;
+  p.stop = &stop_;
   p.next = 0;
   p.stop_at = n;
   p.failed_index = std::numeric_limits<std::size_t>::max();
@@ -257,8 +268,10 @@ void Executor::parallel_for(std::size_t n, const std::function<void(std::size_t)
   p.done.wait(lock, [&] { return p.running == 0; });
   p.fn = nullptr;
   const std::exception_ptr failure = std::exchange(p.failure, nullptr);
+  const bool cut_short = p.next < n;
   lock.unlock();
   if (failure) std::rethrow_exception(failure);
+  if (cut_short) throw Cancelled();
 }
 
 }  // namespace mountscreen::exec

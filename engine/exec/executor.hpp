@@ -19,12 +19,20 @@
 // Tasks may wait for each other only when the work they wait for can be done by
 // whichever task runs: a task must not count on another index running at the same
 // time (with one thread they run one after the other).
+//
+// Cancellation (the Python module's Ctrl-C): request_stop(), from any thread at any
+// time, is the one path. From then on parallel_for starts no index more and, once the
+// started ones have ended, throws Cancelled (unless one of them failed first: the
+// first-error rule); a call made after it throws Cancelled at once. A task that runs
+// long polls stop_requested() and ends by throwing Cancelled. It stays requested.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <functional>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 
 namespace mountscreen::exec {
@@ -43,6 +51,11 @@ int available_cpus();
 // own two files.
 std::optional<int> cgroup_cpu_quota(const std::string& proc_cgroup, const std::string& mountinfo);
 
+// Thrown where a run stops because its executor's stop was requested.
+struct Cancelled : std::runtime_error {
+  Cancelled() : std::runtime_error("cancelled") {}
+};
+
 class Executor {
  public:
   // threads <= 0: available_cpus(). The threads other than the caller are created on
@@ -56,9 +69,19 @@ class Executor {
 
   void parallel_for(std::size_t n, const std::function<void(std::size_t)>& fn);
 
+  void request_stop() noexcept { stop_.store(true, std::memory_order_relaxed); }
+  [[nodiscard]] bool stop_requested() const noexcept {
+    return stop_.load(std::memory_order_relaxed);
+  }
+  // Throws Cancelled when the stop was requested: for the loops of long tasks.
+  void throw_if_stopped() const {
+    if (stop_requested()) throw Cancelled();
+  }
+
  private:
   struct Pool;
   int threads_;
+  std::atomic<bool> stop_{false};
   std::unique_ptr<Pool> pool_;
 };
 

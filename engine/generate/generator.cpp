@@ -216,7 +216,9 @@ Summary generate(const Setup& setup, const SamplingSpec& spec, const std::string
       }
       cv_space.notify_all();
       if (options.progress) options.progress(summary.rows, total);
-      if (options.cancel != nullptr && options.cancel->load()) throw Cancelled();
+      if ((options.cancel != nullptr && options.cancel->load()) ||
+          (options.executor != nullptr && options.executor->stop_requested()))
+        throw Cancelled();
     }
   };
 

@@ -48,7 +48,8 @@ struct Options {
   // Called after each chunk is written (rows done, total), in order, one call at a
   // time, on whichever of the run's threads wrote it.
   std::function<void(std::uint64_t, std::uint64_t)> progress;
-  // Polled between chunks; when it becomes true the run stops and no file is left.
+  // Polled between chunks, as the executor's stop request is: when it becomes true the
+  // run stops and no file is left.
   const std::atomic<bool>* cancel = nullptr;
 };
 
@@ -59,7 +60,8 @@ struct Summary {
   int threads = 1;
 };
 
-// Thrown when `cancel` stopped the run (the output file is not created).
+// Thrown when `cancel` or the executor's stop request stopped the run (the output file
+// is not created).
 struct Cancelled : std::runtime_error {
   Cancelled() : std::runtime_error("generation cancelled") {}
 };

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "engine/exec/executor.hpp"
 #include "engine/expr/ranges.hpp"
 
 namespace mountscreen::screen {
@@ -299,6 +300,10 @@ void ScanPipeline::work(std::size_t thread) {
   Worker& w = workers_[thread];
   std::unique_lock lock(s_.mutex);
   while (!s_.stop && s_.batches_done < plan_.decided.size()) {
+    if (options_.executor != nullptr && options_.executor->stop_requested()) {
+      stop_with(std::make_exception_ptr(exec::Cancelled()));
+      break;
+    }
     if (s_.next_ready < s_.ready.size()) {
       evaluate_next_piece(w, lock);
     } else if (s_.next_chunk >= plan_.chunks.size() || !read_chunk(thread, lock)) {

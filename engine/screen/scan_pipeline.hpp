@@ -29,7 +29,8 @@
 // narrow the first: see narrow_gather), so its choices do not depend on the timing.
 // Errors: of several damaged chunks the first in file order is thrown (the chunks before
 // it were all handed out before it, and each read runs to its end); else the first
-// error of an evaluation or of the gather chooser. Either stops the hand-out.
+// error of an evaluation or of the gather chooser. Either stops the hand-out, as does
+// the executor's stop request (exec::Cancelled, seen between two chunks or pieces).
 #pragma once
 
 #include <condition_variable>

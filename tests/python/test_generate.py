@@ -1,5 +1,8 @@
 """mountscreen.generate against `screen generate`."""
 
+import _thread
+import threading
+
 import numpy as np
 import pytest
 
@@ -96,3 +99,19 @@ def test_other_python_threads_run_while_the_engine_works():
     assert rows == 20000 and t1 - t0 > 0.1
     inside = [t for t in ticks if t0 + 0.02 < t < t1 - 0.02]
     assert len(inside) > 10, f"{len(inside)} ticks of this thread during a {t1 - t0:.2f} s call"
+
+
+def test_ctrl_c_stops_a_long_generate_and_leaves_no_file(tmp_path):
+    # A Ctrl-C arriving 0.3 s into a run of a million setups (10-20 s on two cores):
+    # seen only when the call returned, the file would exist by then.
+    out = tmp_path / "big.parquet"
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            mountscreen.generate(NOMINAL, n=1_000_000, out=out)
+    finally:
+        timer.cancel()
+    assert list(tmp_path.iterdir()) == []  # neither the file nor a temporary
+    # The module works on after it: the next call runs to its end.
+    assert mountscreen.generate(NOMINAL, n=200, out=out)["rows"] == 200

@@ -88,6 +88,19 @@ TEST_F(RankTest, EachColumnsBestLimitMatchesADirectCountAndTheOrderIsByRpi) {
   EXPECT_EQ(r.skipped[0].reason, "constant");
 }
 
+TEST_F(RankTest, AStoppedExecutorEndsTheRankingWithCancelled) {
+  const auto s = fixtures::small_data(dir.string(), 300, 3);
+  const auto data = io::Dataset::open(s.path);
+  RankRequest req;
+  req.target.metric = "VDV";
+  req.target.n = 100;
+  req.target.limit = 2.0;
+  exec::Executor executor(2);
+  executor.request_stop();
+  req.executor = &executor;
+  EXPECT_THROW(rank(data, req), exec::Cancelled);
+}
+
 TEST_F(RankTest, LimitObjectiveSortsByTheLimitsRpi) {
   const auto s = fixtures::small_data(dir.string(), 500, 5);
   const RankResult r = rank_at(s.path, 150, 110.0, Objective::limit);

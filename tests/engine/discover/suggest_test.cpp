@@ -116,6 +116,20 @@ TEST_F(SuggestTest, TheWinnerIsWithinOneHundredthOfAnExhaustiveScanOfTheSearched
   EXPECT_TRUE((l.x == "a" && l.y == "b") || (l.x == "b" && l.y == "a")) << l.y << " ~ " << l.x;
 }
 
+TEST_F(SuggestTest, AStoppedExecutorEndsTheSearchWithCancelledAndWritesNoRule) {
+  const auto s = fixtures::small_data(dir.string(), 400, 5);
+  const auto data = io::Dataset::open(s.path);
+  SuggestRequest req;
+  req.target.metric = "VDV";
+  req.target.n = 150;
+  exec::Executor executor(2);
+  executor.request_stop();
+  req.executor = &executor;
+  req.rule_path = (dir / "suggested.req").string();
+  EXPECT_THROW(suggest(data, req), exec::Cancelled);
+  EXPECT_FALSE(std::filesystem::exists(req.rule_path));
+}
+
 TEST_F(SuggestTest, TheWrittenRuleIsWhatCompareMeasuresAndTheSplitIsByIds) {
   const auto s = fixtures::small_data(dir.string(), 900, 4);
   const auto data = io::Dataset::open(s.path);

@@ -131,6 +131,51 @@ TEST(Executor, StartsNoIndexAfterAFailure) {
   EXPECT_LT(started.load(), 1000);
 }
 
+// request_stop() from a task (as the Python module's Ctrl-C watcher does from another
+// thread): no index starts after it, the call throws Cancelled, and so does every
+// later call, at once.
+TEST(Executor, AStopRequestStartsNothingMoreAndThrowsCancelled) {
+  for (const int threads : {1, 2, 3}) {
+    Executor ex(threads);
+    std::atomic<int> started{0};
+    EXPECT_THROW(ex.parallel_for(1000,
+                                 [&](std::size_t i) {
+                                   ++started;
+                                   if (i == 3) ex.request_stop();
+                                   std::this_thread::sleep_for(std::chrono::milliseconds(1));
+                                 }),
+                 Cancelled)
+        << threads;
+    EXPECT_TRUE(ex.stop_requested());
+    // Those already started when the request came end; nothing after them starts.
+    EXPECT_GE(started.load(), 4) << threads;
+    EXPECT_LE(started.load(), 3 + threads) << threads;
+    bool ran = false;
+    EXPECT_THROW(ex.parallel_for(5, [&](std::size_t) { ran = true; }), Cancelled);
+    EXPECT_FALSE(ran);
+    EXPECT_THROW(ex.throw_if_stopped(), Cancelled);
+  }
+}
+
+// A stop requested after every index has started changes nothing: the call's work was
+// done, and it returns (or rethrows a task's failure, the first-error rule).
+TEST(Executor, AStopAfterTheLastStartIsNoCancellation) {
+  Executor ex(2);
+  std::atomic<int> ran{0};
+  ex.parallel_for(2, [&](std::size_t i) {
+    ++ran;
+    if (i == 1) ex.request_stop();
+  });
+  EXPECT_EQ(ran.load(), 2);
+  Executor other(2);
+  EXPECT_THROW(other.parallel_for(2,
+                                  [&](std::size_t i) {
+                                    other.request_stop();
+                                    if (i == 0) throw std::invalid_argument("first");
+                                  }),
+               std::invalid_argument);
+}
+
 TEST(Executor, NestedCallsRunInlineWithoutDeadlock) {
   Executor ex(2);
   std::atomic<int> inner{0};

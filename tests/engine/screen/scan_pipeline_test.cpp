@@ -206,6 +206,39 @@ TEST(ScanPipeline, KeptRowsEqualTheSerialReferenceForEveryLayoutAndThreadCount) 
   }
 }
 
+// The executor's stop request (the Python module's Ctrl-C): requested from the chooser,
+// which runs after the first batch and before any later one is evaluated, the scan
+// ends with exec::Cancelled instead of reading the rest; requested before, it reads
+// nothing.
+TEST(ScanPipeline, TheExecutorsStopRequestEndsTheScanWithCancelled) {
+  const io::Dataset data = io::Dataset::open(fixture().files[1]);  // 5 row groups
+  const expr::RuleSet rules = load_rules(fixture().by_vdv, data);
+  for (const int threads : {1, 2, 3}) {
+    exec::Executor executor(threads);
+    EvaluateOptions o;
+    o.executor = &executor;
+    o.metric_bins = true;
+    o.keep_rows = false;
+    int choices = 0;
+    o.gather = [&](const std::vector<MetricBins>& bins) {
+      ++choices;
+      executor.request_stop();
+      return std::vector<std::vector<KeyRange>>(bins.size());
+    };
+    ScanStats stats;
+    o.stats = &stats;
+    EXPECT_THROW(ScanPipeline({&rules}, data, o).run(), exec::Cancelled) << threads;
+    EXPECT_EQ(choices, 1) << threads;  // no later choice: the batches after it were not evaluated
+    exec::Executor stopped(threads);
+    stopped.request_stop();
+    o.executor = &stopped;
+    o.gather = [](const std::vector<MetricBins>& bins) {
+      return std::vector<std::vector<KeyRange>>(bins.size());
+    };
+    EXPECT_THROW(ScanPipeline({&rules}, data, o).run(), exec::Cancelled) << threads;
+  }
+}
+
 TEST(ScanPipeline, WithoutKeptRowsTheGatheredRowsAreTheReferenceRowsOfTheChosenBins) {
   for (const std::string& file : fixture().files) {
     const io::Dataset data = io::Dataset::open(file);
