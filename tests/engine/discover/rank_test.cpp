@@ -44,7 +44,7 @@ Direct direct(const std::vector<double>& c, const std::vector<double>& m, std::s
 using RankTest = fixtures::DiscoverTest;
 
 RankResult rank_at(const std::string& path, std::int64_t n, double limit, Objective o,
-                   int threads = 2) {
+                   int threads = 2, bool stopped = false) {
   const auto data = io::Dataset::open(path);
   RankRequest req;
   req.target.metric = "VDV";
@@ -52,6 +52,7 @@ RankResult rank_at(const std::string& path, std::int64_t n, double limit, Object
   req.target.limit = limit;
   req.objective = o;
   exec::Executor executor(threads);
+  if (stopped) executor.request_stop();
   req.executor = &executor;
   return rank(data, req);
 }
@@ -90,15 +91,7 @@ TEST_F(RankTest, EachColumnsBestLimitMatchesADirectCountAndTheOrderIsByRpi) {
 
 TEST_F(RankTest, AStoppedExecutorEndsTheRankingWithCancelled) {
   const auto s = fixtures::small_data(dir.string(), 300, 3);
-  const auto data = io::Dataset::open(s.path);
-  RankRequest req;
-  req.target.metric = "VDV";
-  req.target.n = 100;
-  req.target.limit = 2.0;
-  exec::Executor executor(2);
-  executor.request_stop();
-  req.executor = &executor;
-  EXPECT_THROW(rank(data, req), exec::Cancelled);
+  EXPECT_THROW(rank_at(s.path, 100, 2.0, Objective::switch_over, 2, true), exec::Cancelled);
 }
 
 TEST_F(RankTest, LimitObjectiveSortsByTheLimitsRpi) {

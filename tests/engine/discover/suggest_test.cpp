@@ -71,6 +71,15 @@ std::int64_t exhaustive_best(const std::vector<double>& x, const std::vector<dou
 
 using SuggestTest = fixtures::DiscoverTest;
 
+// A request for the n setups of lowest VDV, writing its rule to `rule_path`.
+SuggestRequest request_for(std::int64_t n, const std::filesystem::path& rule_path) {
+  SuggestRequest req;
+  req.target.metric = "VDV";
+  req.target.n = n;
+  req.rule_path = rule_path.string();
+  return req;
+}
+
 TEST_F(SuggestTest, TheWinnerIsWithinOneHundredthOfAnExhaustiveScanOfTheSearchedPairs) {
   const std::size_t rows = 600, n = 200;
   const auto s = fixtures::small_data(dir.string(), rows, 21);
@@ -119,13 +128,10 @@ TEST_F(SuggestTest, TheWinnerIsWithinOneHundredthOfAnExhaustiveScanOfTheSearched
 TEST_F(SuggestTest, AStoppedExecutorEndsTheSearchWithCancelledAndWritesNoRule) {
   const auto s = fixtures::small_data(dir.string(), 400, 5);
   const auto data = io::Dataset::open(s.path);
-  SuggestRequest req;
-  req.target.metric = "VDV";
-  req.target.n = 150;
+  SuggestRequest req = request_for(150, dir / "suggested.req");
   exec::Executor executor(2);
   executor.request_stop();
   req.executor = &executor;
-  req.rule_path = (dir / "suggested.req").string();
   EXPECT_THROW(suggest(data, req), exec::Cancelled);
   EXPECT_FALSE(std::filesystem::exists(req.rule_path));
 }
@@ -133,12 +139,9 @@ TEST_F(SuggestTest, AStoppedExecutorEndsTheSearchWithCancelledAndWritesNoRule) {
 TEST_F(SuggestTest, TheWrittenRuleIsWhatCompareMeasuresAndTheSplitIsByIds) {
   const auto s = fixtures::small_data(dir.string(), 900, 4);
   const auto data = io::Dataset::open(s.path);
-  SuggestRequest req;
-  req.target.metric = "VDV";
-  req.target.n = 300;
+  SuggestRequest req = request_for(300, dir / "suggested.req");
   req.target.limit = 110;
   req.bootstrap = 50;
-  req.rule_path = (dir / "suggested.req").string();
   const SuggestResult r = suggest(data, req);
   ASSERT_EQ(r.parts.size(), 3u);
   EXPECT_EQ(r.parts[0].rows + r.parts[1].rows, 900);

@@ -168,6 +168,15 @@ const Fixture& fixture() {
   return f;
 }
 
+// The scan's options without kept rows (the gather chooser still to set).
+EvaluateOptions without_kept_rows(exec::Executor& executor) {
+  EvaluateOptions o;
+  o.executor = &executor;
+  o.metric_bins = true;
+  o.keep_rows = false;
+  return o;
+}
+
 TEST(ScanPipeline, KeptRowsEqualTheSerialReferenceForEveryLayoutAndThreadCount) {
   for (const std::string& file : fixture().files) {
     const io::Dataset data = io::Dataset::open(file);
@@ -215,10 +224,7 @@ TEST(ScanPipeline, TheExecutorsStopRequestEndsTheScanWithCancelled) {
   const expr::RuleSet rules = load_rules(fixture().by_vdv, data);
   for (const int threads : {1, 2, 3}) {
     exec::Executor executor(threads);
-    EvaluateOptions o;
-    o.executor = &executor;
-    o.metric_bins = true;
-    o.keep_rows = false;
+    EvaluateOptions o = without_kept_rows(executor);
     int choices = 0;
     o.gather = [&](const std::vector<MetricBins>& bins) {
       ++choices;
@@ -246,10 +252,7 @@ TEST(ScanPipeline, WithoutKeptRowsTheGatheredRowsAreTheReferenceRowsOfTheChosenB
     const Reference want = reference(by_vdv, data);
     for (const int threads : {1, 2, 3, 8}) {
       exec::Executor executor(threads);
-      EvaluateOptions o;
-      o.executor = &executor;
-      o.metric_bins = true;
-      o.keep_rows = false;
+      EvaluateOptions o = without_kept_rows(executor);
       int calls = 0;
       // The keys of the reference's valid metric values between 1.5 and 2.5.
       o.gather = [&](const std::vector<MetricBins>& first) {
@@ -295,10 +298,7 @@ TEST(ScanPipeline, LaterChoicesNarrowTheGatheredBinsAndNeverWidenThem) {
     }
     for (const int threads : {1, 2, 3}) {
       exec::Executor executor(threads);
-      EvaluateOptions o;
-      o.executor = &executor;
-      o.metric_bins = true;
-      o.keep_rows = false;
+      EvaluateOptions o = without_kept_rows(executor);
       std::vector<std::int64_t> samples;  // the valid rows each choice saw
       o.gather = [&](const std::vector<MetricBins>& so_far) {
         samples.push_back(binned_counts(so_far.front()).valid);
