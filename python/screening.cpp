@@ -13,8 +13,10 @@
 
 #include "engine/discover/rank.hpp"
 #include "engine/discover/suggest.hpp"
+#include "engine/io/atomic_file.hpp"
 #include "engine/report/discovery_text.hpp"
 #include "engine/report/explain_table.hpp"
+#include "engine/report/report.hpp"
 #include "engine/report/screen_text.hpp"
 #include "engine/report/tune_text.hpp"
 #include "engine/screen/request.hpp"
@@ -40,9 +42,36 @@ std::optional<screen::RuleSource> optional_rules(py::handle value, std::string_v
   return rule_argument(value, fmt::format("<{}>", name), name);
 }
 
+// `screen --report OUT.html [--scatter X,Y]... [--report-max-points N]`, as keyword
+// arguments: report= (a path; None: no report), scatter= and report_max_points=.
+struct ReportArguments {
+  std::string path;  // empty: none
+  std::vector<std::string> scatter;
+  std::size_t max_points = 20000;
+};
+
+ReportArguments report_arguments(py::handle report, std::optional<std::vector<std::string>> scatter,
+                                 std::int64_t max_points) {
+  ReportArguments r;
+  if (!report.is_none()) r.path = path_argument(report, "report");
+  r.scatter = scatter.value_or(std::vector<std::string>{});
+  if (r.path.empty() && !r.scatter.empty()) {
+    throw_input_error("report-bad-option", "scatter= draws in the HTML report, and none is asked",
+                      "add report=\"OUT.html\"");
+  }
+  if (max_points < 1) {
+    throw_input_error("report-bad-option",
+                      fmt::format("report_max_points {} is not a positive count", max_points),
+                      "e.g. report_max_points=20000 (the default)");
+  }
+  r.max_points = static_cast<std::size_t>(max_points);
+  return r;
+}
+
 py::dict run_screening(std::vector<screen::RuleSource> rules, py::handle data_arg,
                        std::optional<double> limit, py::handle limit_from, double percentile,
-                       py::handle sets, bool explain, std::optional<int> threads) {
+                       py::handle sets, bool explain, const ReportArguments& report,
+                       std::optional<int> threads) {
   apply_sets(sets, rules);
   const DataArgument data_source = data_argument(data_arg);
   screen::Request request;
@@ -51,7 +80,7 @@ py::dict run_screening(std::vector<screen::RuleSource> rules, py::handle data_ar
   request.limit_from = optional_rules(limit_from, "limit_from");
   request.percentile = percentile;
   request.per_row_detail = explain;
-  request.keep_rows = explain;
+  request.keep_rows = explain || !report.path.empty();  // both need every row
   Diagnostics warnings;
   std::string json;
   std::optional<io::Table> rows;
@@ -59,9 +88,19 @@ py::dict run_screening(std::vector<screen::RuleSource> rules, py::handle data_ar
   run_interruptible(executor, [&] {
     request.executor = &executor;
     const io::Dataset data = data_source.open(&executor, &warnings);
+    report::ReportOptions ro;
+    if (!report.path.empty()) {
+      ro.scatter = report::resolve_scatter(report.scatter, data);  // before any screening
+      ro.max_points = report.max_points;
+      ro.program_version = MOUNTSCREEN_VERSION;
+    }
     const screen::Result result = screen::run(request, data);
     json = report::render_json(result.run.report);
     if (explain) rows.emplace(report::explain_table(result.set_pointers(), result.run, data));
+    if (!report.path.empty()) {
+      io::write_file_atomically(report.path,
+                                report::render_html(result.run, result.set_pointers(), data, ro));
+    }
   });
   warn(warnings);
   py::dict out = parse_json(json);
@@ -71,20 +110,24 @@ py::dict run_screening(std::vector<screen::RuleSource> rules, py::handle data_ar
 
 py::dict screen_one(py::handle rules, py::handle data, std::optional<double> limit,
                     py::handle limit_from, double percentile, py::handle sets, bool explain,
-                    std::optional<int> threads) {
+                    py::handle report, std::optional<std::vector<std::string>> scatter,
+                    std::int64_t report_max_points, std::optional<int> threads) {
+  const ReportArguments r = report_arguments(report, std::move(scatter), report_max_points);
   return run_screening({rule_argument(rules, "<rules>", "rules")}, data, limit, limit_from,
-                       percentile, sets, explain, threads);
+                       percentile, sets, explain, r, threads);
 }
 
 py::dict compare(const py::sequence& rules, py::handle data, std::optional<double> limit,
                  py::handle limit_from, double percentile, py::handle sets, bool explain,
-                 std::optional<int> threads) {
+                 py::handle report, std::optional<std::vector<std::string>> scatter,
+                 std::int64_t report_max_points, std::optional<int> threads) {
+  const ReportArguments r = report_arguments(report, std::move(scatter), report_max_points);
   if (py::isinstance<py::str>(rules)) throw py::type_error("compare: rules is a list of rule sets");
   std::vector<screen::RuleSource> sources;
   for (std::size_t i = 0; i < rules.size(); ++i) {
     sources.push_back(rule_argument(rules[i], fmt::format("<rules {}>", i + 1), "rules"));
   }
-  return run_screening(std::move(sources), data, limit, limit_from, percentile, sets, explain,
+  return run_screening(std::move(sources), data, limit, limit_from, percentile, sets, explain, r,
                        threads);
 }
 
@@ -260,13 +303,16 @@ void register_screening(py::module_& m) {
   m.def("screen", &screen_one, py::arg("rules"), py::arg("data"), py::kw_only(),
         py::arg("limit") = py::none(), py::arg("limit_from") = py::none(),
         py::arg("percentile") = 95.0, py::arg("sets") = py::none(), py::arg("explain") = false,
-        py::arg("threads") = py::none(),
+        py::arg("report") = py::none(), py::arg("scatter") = py::none(),
+        py::arg("report_max_points") = 20000, py::arg("threads") = py::none(),
         "Screens a dataset with a rule set: the dict `screen RULES DATA --format json` prints; "
-        "explain=True adds 'rows', the --explain table as arrays.");
+        "explain=True adds 'rows', the --explain table as arrays; report='OUT.html' also writes "
+        "the HTML report (scatter=['X,Y', ...] its planes, report_max_points its points).");
   m.def("compare", &compare, py::arg("rules"), py::arg("data"), py::kw_only(),
         py::arg("limit") = py::none(), py::arg("limit_from") = py::none(),
         py::arg("percentile") = 95.0, py::arg("sets") = py::none(), py::arg("explain") = false,
-        py::arg("threads") = py::none(),
+        py::arg("report") = py::none(), py::arg("scatter") = py::none(),
+        py::arg("report_max_points") = 20000, py::arg("threads") = py::none(),
         "Compares rule sets (a list) on one dataset: the dict `screen compare ... --format json` "
         "prints.");
   m.def("tune", &tune, py::arg("rules"), py::arg("data"), py::arg("param"), py::kw_only(),

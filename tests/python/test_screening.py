@@ -6,6 +6,8 @@ is the same Parquet file, a dict of NumPy arrays or a pandas DataFrame of its co
 may differ).
 """
 
+import re
+
 import numpy as np
 import pytest
 
@@ -164,3 +166,39 @@ def test_contiguous_float64_arrays_are_not_copied():
 
     assert peak(floats) < 1_000_000
     assert peak(ints) >= 8 * n  # the int64 column is converted: the method sees copies
+
+
+def without_timestamp(html):
+    """The report without the time it was generated (the one line that differs)."""
+    return re.sub(r"Generated \d{4}-\d\d-\d\d \d\d:\d\d:\d\d UTC", "Generated -", html)
+
+
+def test_report_is_the_cli_report(nominal_dataset, tmp_path):
+    cli = tmp_path / "cli.html"
+    run_screen(BENCHMARK, nominal_dataset, "--limit", 380, "--report", cli,
+               "--scatter", "Gamma_5_1_5,EA_CG_z", "--report-max-points", 500)
+    ours = tmp_path / "ours.html"
+    result = mountscreen.screen(str(BENCHMARK), nominal_dataset, limit=380, report=ours,
+                                scatter=["Gamma_5_1_5,EA_CG_z"], report_max_points=500)
+    assert without_timestamp(ours.read_text()) == without_timestamp(cli.read_text())
+    assert result == cli_json(BENCHMARK, nominal_dataset, "--limit", 380, "--format", "json")
+
+
+def test_compare_report_is_the_cli_report(nominal_dataset, tmp_path):
+    cli = tmp_path / "cli.html"
+    run_screen("compare", BENCHMARK, NEW, nominal_dataset, "--report", cli)
+    ours = tmp_path / "ours.html"
+    mountscreen.compare([str(BENCHMARK), str(NEW)], nominal_dataset, report=ours)
+    assert "Summary (Table 2)" in ours.read_text()
+    assert without_timestamp(ours.read_text()) == without_timestamp(cli.read_text())
+
+
+def test_report_options_are_checked(nominal_dataset, tmp_path):
+    with pytest.raises(mountscreen.InputError) as e:
+        mountscreen.screen(BENCHMARK, nominal_dataset, scatter=["Gamma_5_1_5,EA_CG_z"])
+    assert e.value.diagnostics[0]["code"] == "report-bad-option"
+    with pytest.raises(mountscreen.InputError) as e:
+        mountscreen.screen(BENCHMARK, nominal_dataset, report=tmp_path / "r.html",
+                           scatter=["Gama_5_1_5,EA_CG_z"])
+    assert e.value.diagnostics[0]["code"] == "report-unknown-column"
+    assert list(tmp_path.iterdir()) == []  # nothing written
