@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
+#include <utility>
 
 #include "engine/io/parquet/writer.hpp"
 #include "engine/report/screen_text.hpp"
@@ -93,6 +95,15 @@ TEST(RunScreen, WithoutKeptRowsTheReportIsTheSame) {
   }
 }
 
+// `require a: x <= 0.6` (written to dir/a.req) screened twice: keeping every row, the
+// reference, then keeping only the rows the bins near the thresholds gather.
+std::pair<ScreenRun, ScreenRun> kept_and_gathered(const io::Dataset& data, const std::string& dir) {
+  const expr::RuleSet a = load_rules(write_text(dir, "a.req", "require a: x <= 0.6\n"), data);
+  ScreenOptions keep, gather;
+  gather.keep_rows = false;
+  return {run_screen({&a}, data, LimitSpec{}, keep), run_screen({&a}, data, LimitSpec{}, gather)};
+}
+
 TEST(RunScreen, AnUnfairFirstRowGroupHasItsMissedBinsReadAgain) {
   // Group 0 holds only VDVs of 50-51, all included; the switch-over of the whole data
   // lies far below them (and the percentile of the included well inside): the bins
@@ -102,12 +113,7 @@ TEST(RunScreen, AnUnfairFirstRowGroupHasItsMissedBinsReadAgain) {
   const std::filesystem::path& dir = tmp.path();
   const io::Dataset data =
       io::Dataset::open(write_groups(dir.string() + "/unfair.parquet", 12, 5000, true));
-  const expr::RuleSet a =
-      load_rules(write_text(dir.string(), "a.req", "require a: x <= 0.6\n"), data);
-  ScreenOptions keep, gather;
-  gather.keep_rows = false;
-  const ScreenRun want = run_screen({&a}, data, LimitSpec{}, keep);
-  const ScreenRun got = run_screen({&a}, data, LimitSpec{}, gather);
+  const auto [want, got] = kept_and_gathered(data, dir.string());
   EXPECT_EQ(want.report.passes, 1);
   EXPECT_EQ(got.report.passes, 2);
   EXPECT_EQ(json_without_passes(got.report), render_json(want.report));
@@ -153,12 +159,7 @@ TEST(RunScreen, ALaterChoiceThatDropsAThresholdsBinHasItReadAgain) {
     w.close();
   }
   const io::Dataset data = io::Dataset::open(path);
-  const expr::RuleSet a =
-      load_rules(write_text(tmp.path().string(), "a.req", "require a: x <= 0.6\n"), data);
-  ScreenOptions keep, gather;
-  gather.keep_rows = false;
-  const ScreenRun want = run_screen({&a}, data, LimitSpec{}, keep);
-  const ScreenRun got = run_screen({&a}, data, LimitSpec{}, gather);
+  const auto [want, got] = kept_and_gathered(data, tmp.path().string());
   EXPECT_EQ(want.report.passes, 1);
   EXPECT_GE(got.report.passes, 2);
   EXPECT_EQ(json_without_passes(got.report), render_json(want.report));
