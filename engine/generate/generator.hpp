@@ -61,10 +61,8 @@ struct Summary {
 };
 
 // Thrown when `cancel` or the executor's stop request stopped the run (the output file
-// is not created).
-struct Cancelled : std::runtime_error {
-  Cancelled() : std::runtime_error("generation cancelled") {}
-};
+// is not created): the executor's own exception, whichever of the two stopped it.
+using Cancelled = exec::Cancelled;
 
 // What a caller changes of a setup's [sampling] design (`screen generate -n, --seed,
 // --method`, mountscreen.generate's arguments); unset: as the setup says.

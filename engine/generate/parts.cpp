@@ -89,6 +89,11 @@ PartsSummary generate_parts(const Setup& setup, const SamplingSpec& spec, const 
     local_rows +=
         dist::part_range(end - begin, parts, k).end - dist::part_range(end - begin, parts, k).begin;
   }
+  // Stopped by the caller (its flag or its executor's stop request), not by a peer.
+  const auto cancelled = [&] {
+    return (options.cancel != nullptr && options.cancel->load()) ||
+           (options.executor != nullptr && options.executor->stop_requested());
+  };
   std::exception_ptr failure;
   try {
     std::atomic<bool> stop{false};
@@ -101,8 +106,7 @@ PartsSummary generate_parts(const Setup& setup, const SamplingSpec& spec, const 
       o.end = begin + r.end;
       o.cancel = &stop;
       o.progress = [&](std::uint64_t done, std::uint64_t) {
-        if (reducer.peer_failed() || (options.cancel != nullptr && options.cancel->load()))
-          stop = true;
+        if (reducer.peer_failed() || cancelled()) stop = true;
         if (rank == 0 && options.progress) options.progress(done_before + done, local_rows);
       };
       const std::string path = (std::filesystem::path(dir) / io::part_file_name(k)).string();
@@ -110,7 +114,7 @@ PartsSummary generate_parts(const Setup& setup, const SamplingSpec& spec, const 
       try {
         s = generate(setup, spec, path, o);
       } catch (const Cancelled&) {
-        if (options.cancel == nullptr || !options.cancel->load()) throw dist::PeerFailed();
+        if (!cancelled()) throw dist::PeerFailed();
         throw;
       }
       done_before += s.rows;

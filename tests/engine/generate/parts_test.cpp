@@ -105,19 +105,43 @@ TEST(GenerateParts, AFewerPartRewriteRemovesTheOldPartsAndARowSliceIsPartitioned
   EXPECT_EQ(first.columns[0].as<std::int64_t>().front(), 100);
 }
 
-TEST(GenerateParts, AFailedRunLeavesNoManifest) {
-  const mountscreen::Setup s = nominal(300);
-  const fixtures::TempDir tmp("parts");
+// `rows` nominal setups written by one rank as 3 parts into tmp/d.
+struct ThreeParts {
+  explicit ThreeParts(std::uint64_t rows) : setup(nominal(rows)) { parts.parts = 3; }
+  PartsSummary run(const Options& o = {}) {
+    return generate_parts(setup, setup.sampling, tmp.file("d"), o, parts, reducer);
+  }
+  [[nodiscard]] bool has_manifest() const { return fs::exists(tmp.file("d/manifest.json")); }
+
+  mountscreen::Setup setup;
+  fixtures::TempDir tmp{"parts"};
   dist::LocalReducer reducer;
-  PartsOptions p;
-  p.parts = 3;
-  (void)generate_parts(s, s.sampling, tmp.file("d"), Options{}, p, reducer);
-  ASSERT_TRUE(fs::exists(tmp.file("d/manifest.json")));
+  PartsOptions parts;
+};
+
+TEST(GenerateParts, AFailedRunLeavesNoManifest) {
+  ThreeParts t(300);
+  (void)t.run();
+  ASSERT_TRUE(t.has_manifest());
   // A directory where part 1 goes: its rename fails (as root too, unlike permissions).
-  fs::remove(tmp.file("d/part-00001.parquet"));
-  fs::create_directory(tmp.file("d/part-00001.parquet"));
-  EXPECT_THROW((void)generate_parts(s, s.sampling, tmp.file("d"), Options{}, p, reducer), RunError);
-  EXPECT_FALSE(fs::exists(tmp.file("d/manifest.json")));
+  fs::remove(t.tmp.file("d/part-00001.parquet"));
+  fs::create_directory(t.tmp.file("d/part-00001.parquet"));
+  EXPECT_THROW((void)t.run(), RunError);
+  EXPECT_FALSE(t.has_manifest());
+}
+
+// The caller's stop (the executor's request, as the Python module's Ctrl-C makes it)
+// ends the run as Cancelled, not as the failure of a peer, and leaves no manifest.
+TEST(GenerateParts, TheExecutorsStopIsCancelledNotAPeersFailure) {
+  ThreeParts t(20000);
+  exec::Executor executor(2);
+  Options o;
+  o.executor = &executor;
+  o.progress = [&](std::uint64_t done, std::uint64_t) {
+    if (done >= 4096) executor.request_stop();
+  };
+  EXPECT_THROW((void)t.run(o), Cancelled);
+  EXPECT_FALSE(t.has_manifest());
 }
 
 TEST(GenerateParts, MorePartsThanRowsIsBadInput) {
